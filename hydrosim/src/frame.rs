@@ -1,0 +1,111 @@
+//! Body-frame axes, flow directions and small vector helpers.
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// A 3-vector in some frame (the frame is stated where it is used).
+pub type Vec3 = [f64; 3];
+
+/// Names of the six generalised force components, in order: `X Y Z K M N`.
+pub const FORCE_NAMES: [&str; 6] = ["X", "Y", "Z", "K", "M", "N"];
+
+/// Cross product `a x b`.
+pub fn cross(a: Vec3, b: Vec3) -> Vec3 {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// A translational body-velocity axis: surge `u`, sway `v` or heave `w`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+pub enum VelocityAxis {
+    /// Surge velocity u along body x.
+    #[serde(rename = "u")]
+    U,
+    /// Sway velocity v along body y (starboard).
+    #[serde(rename = "v")]
+    V,
+    /// Heave velocity w along body z (down).
+    #[serde(rename = "w")]
+    W,
+}
+
+impl VelocityAxis {
+    /// All three, in order u, v, w.
+    pub const ALL: [VelocityAxis; 3] = [VelocityAxis::U, VelocityAxis::V, VelocityAxis::W];
+
+    /// Index 0, 1, 2 into `nu` and into the body axes x, y, z.
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The axis of index 0, 1 or 2.
+    pub fn from_index(i: usize) -> Option<Self> {
+        Self::ALL.get(i).copied()
+    }
+
+    /// `u`, `v` or `w`.
+    pub fn name(self) -> &'static str {
+        ["u", "v", "w"][self.index()]
+    }
+}
+
+impl fmt::Display for VelocityAxis {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The sign of a velocity component: the key of direction switching.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+pub enum Direction {
+    /// Positive velocity component.
+    #[serde(rename = "+")]
+    Positive,
+    /// Negative velocity component.
+    #[serde(rename = "-")]
+    Negative,
+}
+
+impl Direction {
+    /// The direction of the sign of `x` (zero counts as positive).
+    pub fn of(x: f64) -> Self {
+        if x < 0.0 {
+            Direction::Negative
+        } else {
+            Direction::Positive
+        }
+    }
+
+    /// +1 or -1.
+    pub fn sign(self) -> f64 {
+        match self {
+            Direction::Positive => 1.0,
+            Direction::Negative => -1.0,
+        }
+    }
+
+    /// The other direction.
+    pub fn opposite(self) -> Self {
+        match self {
+            Direction::Positive => Direction::Negative,
+            Direction::Negative => Direction::Positive,
+        }
+    }
+
+    /// `+` or `-`.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Direction::Positive => "+",
+            Direction::Negative => "-",
+        }
+    }
+}
+
+impl fmt::Display for Direction {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.symbol())
+    }
+}

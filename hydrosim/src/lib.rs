@@ -1,0 +1,23 @@
+//! # hydrosim — physics of a small surface-cum-underwater robot
+//!
+//! The robot of the project report: a cylinder 1.2 m long and 0.1375 m in diameter, about
+//! 17.5 kg, that runs on the surface with a thruster and a rudder and dives by taking in
+//! ballast water and shifting its battery.
+//!
+//! Conventions (everywhere in this crate):
+//! - SI units; angles in radians inside the code (degrees only in files and on the command line).
+//! - Body frame SNAME / Fossen: origin CO at the hull's geometric centre, x forward (nose),
+//!   y starboard, z down. Velocities `nu = [u v w p q r]`, forces `tau = [X Y Z K M N]`.
+//! - World frame NED, free surface at z = 0, depth positive down; pitch > 0 is nose up.
+//! - Damping is stored as force coefficients
+//!   `tau_i = sum_j L_ij nu_j + Q_ij nu_j |nu_j|` with `nu` the body velocity relative to the
+//!   water, so dissipative diagonal terms are negative.
+//!
+//! Modules: [`frame`] (axes, directions, vector helpers), [`analytic`] (the report's textbook
+//! drag model), [`coefficients`] (damping sets keyed by velocity axis, direction and rudder
+//! angle).
+#![warn(missing_docs)]
+
+pub mod analytic;
+pub mod coefficients;
+pub mod frame;

@@ -1,0 +1,397 @@
+//! The optional `batch.toml` of a CFD batch. Every key has a default, so a batch folder with
+//! only `cases.csv` and the run files is complete.
+
+use crate::error::{Error, Result};
+use hydrosim::frame::Vec3;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// What the manifest's `axis` and `direction` describe.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum VelocityMeaning {
+    /// The inflow as set at the CFD inlet: the body velocity relative to the water is its
+    /// opposite (default).
+    #[default]
+    Inflow,
+    /// The body velocity relative to the water itself.
+    Body,
+}
+
+/// Which print of a force report is used when a file holds several.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum PrintChoice {
+    /// The last print (default): the most converged one.
+    #[default]
+    Last,
+    /// The first print.
+    First,
+}
+
+/// The whole `batch.toml`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct BatchConfig {
+    /// Fluid density, kg/m^3 (default 1025, seawater).
+    pub density_kg_m3: f64,
+    /// Whether the manifest gives the inflow (default) or the body velocity.
+    pub velocity: VelocityMeaning,
+    /// The map from the CFD frame to the body frame.
+    pub frame: FrameConfig,
+    /// Moment centre of the CFD reports.
+    pub moments: MomentConfig,
+    /// Column names, when the automatic recognition does not find them.
+    pub columns: ColumnConfig,
+    /// Converged-value window and tolerance.
+    pub convergence: ConvergenceConfig,
+    /// Force-report options.
+    pub forces: ForcesConfig,
+    /// The expected grid of runs.
+    pub grid: GridConfig,
+}
+
+impl Default for BatchConfig {
+    fn default() -> Self {
+        BatchConfig {
+            density_kg_m3: 1025.0,
+            velocity: VelocityMeaning::Inflow,
+            frame: FrameConfig::default(),
+            moments: MomentConfig::default(),
+            columns: ColumnConfig::default(),
+            convergence: ConvergenceConfig::default(),
+            forces: ForcesConfig::default(),
+            grid: GridConfig::default(),
+        }
+    }
+}
+
+/// `[frame]`: each body axis as a signed CFD axis, e.g. `body_z = "-y"` when the CFD y axis
+/// points up. Must be a proper rotation (a reflection would flip the moments).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FrameConfig {
+    /// Body x (forward) as a signed CFD axis, default `+x`.
+    pub body_x: String,
+    /// Body y (starboard) as a signed CFD axis, default `+y`.
+    pub body_y: String,
+    /// Body z (down) as a signed CFD axis, default `+z`.
+    pub body_z: String,
+    /// Position of the CFD origin in the body frame (relative to CO), m.
+    pub cfd_origin_m: Vec3,
+}
+
+impl Default for FrameConfig {
+    fn default() -> Self {
+        FrameConfig {
+            body_x: "+x".into(),
+            body_y: "+y".into(),
+            body_z: "+z".into(),
+            cfd_origin_m: [0.0; 3],
+        }
+    }
+}
+
+/// `[moments]`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MomentConfig {
+    /// Moment centre of report files and XY files, CFD coordinates, m. Default: the CFD
+    /// origin. Force reports use the centre printed in their `Moment Center` title.
+    pub centre_m: Option<Vec3>,
+}
+
+/// `[columns]`: the CFD column (or XY label) of each component, overriding recognition.
+/// A per-zone report definition may be named by its base name (`fx` for `fx(hull)` and
+/// `fx(rudder)`); its zone columns are summed.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ColumnConfig {
+    /// Force along CFD x, N.
+    pub fx: Option<String>,
+    /// Force along CFD y, N.
+    pub fy: Option<String>,
+    /// Force along CFD z, N.
+    pub fz: Option<String>,
+    /// Moment about CFD x, N m.
+    pub mx: Option<String>,
+    /// Moment about CFD y, N m.
+    pub my: Option<String>,
+    /// Moment about CFD z, N m.
+    pub mz: Option<String>,
+}
+
+impl ColumnConfig {
+    /// The overrides in component order fx fy fz mx my mz.
+    pub fn as_array(&self) -> [Option<&str>; 6] {
+        [&self.fx, &self.fy, &self.fz, &self.mx, &self.my, &self.mz].map(|o| o.as_deref())
+    }
+}
+
+/// `[convergence]`: the converged value is the mean over a trailing window of the history.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ConvergenceConfig {
+    /// Window as a fraction of the history (default 0.1: the last 10 %).
+    pub window_fraction: f64,
+    /// Least samples in the window (default 50); shorter histories are flagged.
+    pub min_samples: usize,
+    /// Tolerance on half-range and on drift across the window, relative to the run's force
+    /// scale (largest |mean force|) or moment scale (default 0.005).
+    pub tolerance: f64,
+    /// Reference length for the moment scale, m: moment scale = max(largest |mean moment|,
+    /// force scale x this length). Default 1.2 m, the hull length.
+    pub reference_length_m: f64,
+    /// Drop the step-0 row (initial field) of report files (default true).
+    pub skip_initial: bool,
+    /// How many of the last prints of a force report are compared (default 3); with fewer
+    /// prints the run's convergence is "unchecked".
+    pub force_report_prints: usize,
+    /// Whether non-converged runs are excluded from fits (default true).
+    pub exclude_non_converged: bool,
+}
+
+impl Default for ConvergenceConfig {
+    fn default() -> Self {
+        ConvergenceConfig {
+            window_fraction: 0.1,
+            min_samples: 50,
+            tolerance: 0.005,
+            reference_length_m: 1.2,
+            skip_initial: true,
+            force_report_prints: 3,
+            exclude_non_converged: true,
+        }
+    }
+}
+
+/// `[forces]`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ForcesConfig {
+    /// Which print of a force report is used (default `last`).
+    pub print: PrintChoice,
+}
+
+/// `[grid]`: the expected runs. Default: the report's campaign, 4 x 3 x 2 x 5 = 120 runs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GridConfig {
+    /// Rudder angles, degrees.
+    pub rudder_deg: Vec<f64>,
+    /// Inflow axes (CFD frame): `x`, `y`, `z`.
+    pub axes: Vec<String>,
+    /// Directions: `+`, `-`.
+    pub directions: Vec<String>,
+    /// Speeds, m/s.
+    pub speeds_mps: Vec<f64>,
+    /// Accept a batch with missing runs (default false: missing runs are an error).
+    pub allow_partial: bool,
+}
+
+impl Default for GridConfig {
+    fn default() -> Self {
+        GridConfig {
+            rudder_deg: vec![0.0, -5.0, -7.5, -10.0],
+            axes: vec!["x".into(), "y".into(), "z".into()],
+            directions: vec!["+".into(), "-".into()],
+            speeds_mps: vec![0.3, 0.6, 0.9, 1.2, 1.5],
+            allow_partial: false,
+        }
+    }
+}
+
+/// A signed permutation from CFD to body coordinates: `body[i] = sign[i] * cfd[index[i]]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrameMap {
+    /// CFD axis index of each body axis.
+    pub index: [usize; 3],
+    /// Sign of each body axis.
+    pub sign: [f64; 3],
+    /// CFD origin in the body frame, m.
+    pub origin: Vec3,
+}
+
+impl FrameMap {
+    /// A CFD-frame vector in body axes.
+    pub fn to_body(&self, v: Vec3) -> Vec3 {
+        std::array::from_fn(|i| self.sign[i] * v[self.index[i]])
+    }
+
+    /// A body-frame vector in CFD axes (the inverse map).
+    pub fn to_cfd(&self, b: Vec3) -> Vec3 {
+        let mut c = [0.0; 3];
+        for i in 0..3 {
+            c[self.index[i]] = self.sign[i] * b[i];
+        }
+        c
+    }
+
+    /// A CFD-frame point in body coordinates (relative to CO).
+    pub fn point_to_body(&self, p: Vec3) -> Vec3 {
+        let b = self.to_body(p);
+        std::array::from_fn(|i| b[i] + self.origin[i])
+    }
+}
+
+fn axis_index(s: &str) -> Option<usize> {
+    match s {
+        "x" => Some(0),
+        "y" => Some(1),
+        "z" => Some(2),
+        _ => None,
+    }
+}
+
+/// Index 0, 1, 2 of an axis name `x`, `y`, `z`.
+pub fn parse_axis(s: &str) -> Option<usize> {
+    axis_index(s.trim())
+}
+
+impl BatchConfig {
+    /// Read `batch.toml`; errors name the file and line.
+    pub fn read(path: &Path) -> Result<Self> {
+        let text = crate::error::read_text(path)?;
+        Self::parse(&text, path)
+    }
+
+    /// Parse `batch.toml` text and validate it.
+    pub fn parse(text: &str, path: &Path) -> Result<Self> {
+        let cfg: BatchConfig = toml::from_str(text).map_err(|e| {
+            let line = e
+                .span()
+                .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
+            Error::format(path, line, e.message().to_string())
+        })?;
+        cfg.validate(path)?;
+        Ok(cfg)
+    }
+
+    fn validate(&self, path: &Path) -> Result<()> {
+        let bad = |m: String| Err(Error::invalid(path, None, m));
+        if !(self.density_kg_m3.is_finite() && self.density_kg_m3 > 0.0) {
+            return bad(format!(
+                "density_kg_m3 must be positive, found {}",
+                self.density_kg_m3
+            ));
+        }
+        self.frame_map(path)?;
+        let c = &self.convergence;
+        if !(c.window_fraction > 0.0 && c.window_fraction <= 1.0) {
+            return bad(format!(
+                "convergence.window_fraction must be in (0, 1], found {}",
+                c.window_fraction
+            ));
+        }
+        if !(c.tolerance.is_finite() && c.tolerance > 0.0) {
+            return bad(format!(
+                "convergence.tolerance must be positive, found {}",
+                c.tolerance
+            ));
+        }
+        if c.min_samples < 2 || c.force_report_prints < 2 {
+            return bad(
+                "convergence.min_samples and force_report_prints must be at least 2".into(),
+            );
+        }
+        for a in &self.grid.axes {
+            if axis_index(a).is_none() {
+                return bad(format!("grid.axes: expected x, y or z, found '{a}'"));
+            }
+        }
+        for d in &self.grid.directions {
+            if d != "+" && d != "-" {
+                return bad(format!("grid.directions: expected + or -, found '{d}'"));
+            }
+        }
+        if self
+            .grid
+            .speeds_mps
+            .iter()
+            .any(|s| !(s.is_finite() && *s > 0.0))
+            || self.grid.rudder_deg.iter().any(|r| !r.is_finite())
+        {
+            return bad("grid: speeds must be positive and rudder angles finite".into());
+        }
+        Ok(())
+    }
+
+    /// The validated CFD-to-body frame map.
+    pub fn frame_map(&self, path: &Path) -> Result<FrameMap> {
+        let f = &self.frame;
+        let mut index = [0; 3];
+        let mut sign = [1.0; 3];
+        for (i, (key, s)) in [
+            ("body_x", &f.body_x),
+            ("body_y", &f.body_y),
+            ("body_z", &f.body_z),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let t = s.trim();
+            let (sg, ax) = match t.chars().next() {
+                Some('+') => (1.0, &t[1..]),
+                Some('-') => (-1.0, &t[1..]),
+                _ => (1.0, t),
+            };
+            let Some(ax) = axis_index(ax) else {
+                return Err(Error::invalid(
+                    path,
+                    None,
+                    format!("frame.{key}: expected a signed CFD axis such as \"+x\" or \"-z\", found '{s}'"),
+                ));
+            };
+            index[i] = ax;
+            sign[i] = sg;
+        }
+        let mut seen = [false; 3];
+        for &i in &index {
+            seen[i] = true;
+        }
+        if seen.iter().any(|s| !s) {
+            return Err(Error::invalid(
+                path,
+                None,
+                "frame: body_x, body_y and body_z must use each CFD axis once",
+            ));
+        }
+        // Determinant of the signed permutation: parity times the product of the signs.
+        let parity = {
+            let mut p = index;
+            let mut swaps = 0;
+            for i in 0..3 {
+                while p[i] != i {
+                    let j = p[i];
+                    p.swap(i, j);
+                    swaps += 1;
+                }
+            }
+            if swaps % 2 == 0 {
+                1.0
+            } else {
+                -1.0
+            }
+        };
+        if parity * sign[0] * sign[1] * sign[2] < 0.0 {
+            return Err(Error::invalid(
+                path,
+                None,
+                "frame: the map is a reflection (determinant -1); flip the sign of one body axis \
+                 so that it is a rotation",
+            ));
+        }
+        if f.cfd_origin_m.iter().any(|v| !v.is_finite()) {
+            return Err(Error::invalid(
+                path,
+                None,
+                "frame.cfd_origin_m must be finite",
+            ));
+        }
+        Ok(FrameMap {
+            index,
+            sign,
+            origin: f.cfd_origin_m,
+        })
+    }
+}

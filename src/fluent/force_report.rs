@@ -1,0 +1,285 @@
+//! Force and moment text reports: `.frp` files written by `/report/forces/wall-forces` and
+//! `wall-moments`, and console transcripts (`.trn`) holding GUI prints.
+//!
+//! A block is a title line, a group line, a `Zone` line, one row per wall zone, a dashed
+//! rule and the `Net` row:
+//!
+//! ```text
+//! Forces - Direction Vector (1 0 0)            scalar: Pressure Viscous Total [coefficients]
+//! Forces                                       vector: (x y z) triplets
+//! Moments - Moment Center (0.6 0 0)            vector moments about the centre
+//! Moments - Moment Center (0 0 0) Moment Axis (0 0 1)   scalar moment about the axis
+//! ```
+//!
+//! Group lines `Forces [N]` and the older `Forces (n)` are both accepted. A file may hold many
+//! blocks (one per print); unrelated lines between blocks are skipped.
+
+use crate::error::{parse_f64, Error, Result};
+use std::path::Path;
+
+/// Whether a block reports forces or moments.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BlockKind {
+    /// `Forces ...` block, values in N.
+    Forces,
+    /// `Moments ...` block, values in N m.
+    Moments,
+}
+
+/// The numbers of one row (zone or `Net`).
+#[derive(Debug, Clone, PartialEq)]
+pub enum ZoneValues {
+    /// Scalar form: Pressure, Viscous, Total, then optionally the three coefficients.
+    Scalar(Vec<f64>),
+    /// Vector form: Pressure, Viscous, Total `(x y z)` triplets, then optionally coefficients.
+    Vector(Vec<[f64; 3]>),
+}
+
+/// One printed block.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ForceBlock {
+    /// Forces or moments.
+    pub kind: BlockKind,
+    /// 1-based line of the title.
+    pub line: usize,
+    /// `Direction Vector (x y z)` of a scalar force block, in the CFD frame.
+    pub direction: Option<[f64; 3]>,
+    /// `Moment Center (x y z)` of a moment block, CFD frame, m.
+    pub centre: Option<[f64; 3]>,
+    /// `Moment Axis (x y z)` of a scalar moment block.
+    pub axis: Option<[f64; 3]>,
+    /// The group line as printed (`Forces [N] ... Coefficients`).
+    pub group: String,
+    /// One row per wall zone: name and values.
+    pub zones: Vec<(String, ZoneValues)>,
+    /// The `Net` row.
+    pub net: ZoneValues,
+}
+
+/// The dimensional total of a row.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Total {
+    /// Total along the block's direction or axis.
+    Scalar(f64),
+    /// Total vector.
+    Vector([f64; 3]),
+}
+
+impl ZoneValues {
+    /// The dimensional total: the third group (Total) when printed, else Pressure + Viscous.
+    pub fn total(&self) -> Total {
+        match self {
+            ZoneValues::Scalar(v) => Total::Scalar(match v.len() {
+                0 => 0.0,
+                1 => v[0],
+                2 => v[0] + v[1],
+                _ => v[2],
+            }),
+            ZoneValues::Vector(v) => Total::Vector(match v.len() {
+                0 => [0.0; 3],
+                1 => v[0],
+                2 => [v[0][0] + v[1][0], v[0][1] + v[1][1], v[0][2] + v[1][2]],
+                _ => v[2],
+            }),
+        }
+    }
+}
+
+/// A parsed force/moment report: all blocks in file order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ForceReport {
+    /// The blocks, in the order they were printed.
+    pub blocks: Vec<ForceBlock>,
+}
+
+type Title = (
+    BlockKind,
+    Option<[f64; 3]>,
+    Option<[f64; 3]>,
+    Option<[f64; 3]>,
+);
+
+fn triplet(s: &str) -> Option<([f64; 3], &str)> {
+    let s = s.trim_start();
+    let body = s.strip_prefix('(')?;
+    let end = body.find(')')?;
+    let nums: Vec<f64> = body[..end]
+        .split_whitespace()
+        .map(|t| t.parse::<f64>().ok().filter(|v| v.is_finite()))
+        .collect::<Option<Vec<_>>>()?;
+    let v = match nums.as_slice() {
+        [x, y] => [*x, *y, 0.0],
+        [x, y, z] => [*x, *y, *z],
+        _ => return None,
+    };
+    Some((v, &body[end + 1..]))
+}
+
+/// Parse a block title line; `None` when the line is not one.
+fn parse_title(line: &str) -> Option<Title> {
+    let t = line.trim();
+    let (kind, rest) = if let Some(r) = t.strip_prefix("Forces") {
+        (BlockKind::Forces, r)
+    } else if let Some(r) = t.strip_prefix("Moments") {
+        (BlockKind::Moments, r)
+    } else {
+        return None;
+    };
+    let rest = rest.trim();
+    if rest.is_empty() {
+        return Some((kind, None, None, None));
+    }
+    let rest = rest.strip_prefix('-')?.trim_start();
+    match kind {
+        BlockKind::Forces => {
+            let (d, tail) = triplet(rest.strip_prefix("Direction Vector")?)?;
+            tail.trim()
+                .is_empty()
+                .then_some((kind, Some(d), None, None))
+        }
+        BlockKind::Moments => {
+            let (c, tail) = triplet(rest.strip_prefix("Moment Center")?)?;
+            let tail = tail.trim();
+            if tail.is_empty() {
+                return Some((kind, None, Some(c), None));
+            }
+            let (a, tail) = triplet(tail.strip_prefix("Moment Axis")?)?;
+            tail.trim()
+                .is_empty()
+                .then_some((kind, None, Some(c), Some(a)))
+        }
+    }
+}
+
+fn word(kind: BlockKind) -> &'static str {
+    match kind {
+        BlockKind::Forces => "Forces",
+        BlockKind::Moments => "Moments",
+    }
+}
+
+fn next_nonblank<'a>(lines: &[&'a str], from: usize) -> Option<(usize, &'a str)> {
+    (from..lines.len())
+        .map(|i| (i, lines[i].trim()))
+        .find(|(_, l)| !l.is_empty())
+}
+
+/// Whether `text` holds at least one force or moment block (title followed by its group line).
+pub fn has_block(text: &str) -> bool {
+    let lines: Vec<&str> = text.lines().collect();
+    lines.iter().enumerate().any(|(i, l)| {
+        parse_title(l).is_some_and(|t| {
+            next_nonblank(&lines, i + 1).is_some_and(|(_, g)| g.starts_with(word(t.0)))
+        })
+    })
+}
+
+fn parse_row(rest: &str, path: &Path, ln: usize) -> Result<ZoneValues> {
+    if rest.contains('(') {
+        let mut out = Vec::new();
+        let mut s = rest.trim();
+        while !s.is_empty() {
+            let Some((v, tail)) = triplet(s) else {
+                return Err(Error::format(
+                    path,
+                    Some(ln),
+                    format!(
+                        "expected '(x y z)' triplets of numbers, found '{}'",
+                        s.chars().take(40).collect::<String>()
+                    ),
+                ));
+            };
+            out.push(v);
+            s = tail.trim();
+        }
+        Ok(ZoneValues::Vector(out))
+    } else {
+        let v: Result<Vec<f64>> = rest
+            .split_whitespace()
+            .map(|f| parse_f64(f, path, ln))
+            .collect();
+        let v = v?;
+        if v.is_empty() {
+            return Err(Error::format(
+                path,
+                Some(ln),
+                "expected numbers after the zone name",
+            ));
+        }
+        Ok(ZoneValues::Scalar(v))
+    }
+}
+
+/// Parse every force and moment block of a report or transcript.
+pub fn parse(text: &str, path: &Path) -> Result<ForceReport> {
+    let lines: Vec<&str> = text.lines().collect();
+    let mut blocks = Vec::new();
+    let mut i = 0;
+    while i < lines.len() {
+        let Some((kind, direction, centre, axis)) = parse_title(lines[i]) else {
+            i += 1;
+            continue;
+        };
+        let title_ln = i + 1;
+        let Some((g, group)) =
+            next_nonblank(&lines, i + 1).filter(|(_, g)| g.starts_with(word(kind)))
+        else {
+            i += 1;
+            continue;
+        };
+        let Some((z, zone_hdr)) = next_nonblank(&lines, g + 1) else {
+            return Err(Error::format(
+                path,
+                Some(g + 1),
+                "block ends after its group line: expected a 'Zone' header",
+            ));
+        };
+        if !zone_hdr.starts_with("Zone") {
+            return Err(Error::format(
+                path,
+                Some(z + 1),
+                format!("expected the 'Zone' header line of the block at line {title_ln}"),
+            ));
+        }
+        let mut zones = Vec::new();
+        let mut j = z + 1;
+        let net = loop {
+            let Some((k, row)) = next_nonblank(&lines, j) else {
+                return Err(Error::format(
+                    path,
+                    Some(lines.len()),
+                    format!("the block at line {title_ln} ends before its 'Net' row"),
+                ));
+            };
+            j = k + 1;
+            if row.starts_with("---") {
+                continue;
+            }
+            let (name, rest) = row.split_once(char::is_whitespace).unwrap_or((row, ""));
+            let vals = parse_row(rest, path, k + 1)?;
+            if name == "Net" {
+                break vals;
+            }
+            zones.push((name.to_string(), vals));
+        };
+        blocks.push(ForceBlock {
+            kind,
+            line: title_ln,
+            direction,
+            centre,
+            axis,
+            group: group.to_string(),
+            zones,
+            net,
+        });
+        i = j;
+    }
+    if blocks.is_empty() {
+        return Err(Error::format(
+            path,
+            None,
+            "no 'Forces' or 'Moments' block with its group line was found",
+        ));
+    }
+    Ok(ForceReport { blocks })
+}

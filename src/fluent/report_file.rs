@@ -1,0 +1,249 @@
+//! Report-definition files (`*.out`, `*-rfile.out`).
+//!
+//! Layout: line 1 the quoted report-file name; line 2 an abbreviated header (ignored: it is
+//! only `"Iteration" "first-column etc.."`); line 3 the authoritative column list
+//! `("Iteration" "fx" "fy(hull)" "flow-time")`; then one whitespace-separated row per
+//! iteration or time step. A legacy monitor history (`"Convergence history of ..."` then
+//! `"Iteration" "name"`, no line 3) is accepted too.
+//!
+//! Handled: names with spaces and parentheses, `flow-time` anywhere or absent, `%.16g` and
+//! 7-digit numbers, a step-0 row (kept; callers decide), restarts that repeat indices (the
+//! later row wins), a truncated last row (dropped and reported), CRLF line ends.
+
+use super::quoted_names;
+use crate::error::{parse_f64, Error, ErrorKind, Result};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// A parsed report-definition file: a history sorted by index, one row per index.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReportFile {
+    /// The report-file name on line 1 (may differ from the file name).
+    pub title: String,
+    /// Name of the index column: `Iteration` or `Time Step`.
+    pub index_name: String,
+    /// The other column names, in file order (`flow-time` included when present).
+    pub columns: Vec<String>,
+    /// The index of each row, strictly increasing.
+    pub index: Vec<i64>,
+    /// `values[c][r]`: column `c` at row `r`.
+    pub values: Vec<Vec<f64>>,
+    /// Line number of a truncated last row that was dropped, if any.
+    pub truncated_line: Option<usize>,
+    /// How many rows were replaced by a later row with the same index (restarts).
+    pub duplicates_replaced: usize,
+}
+
+impl ReportFile {
+    /// The values of the column called `name` (exact match), if present.
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        self.columns
+            .iter()
+            .position(|c| c == name)
+            .map(|i| self.values[i].as_slice())
+    }
+
+    /// Join a file and its continuation files (`x.out`, `x_2.out`, ...), given in the order they
+    /// were written: rows of later parts replace rows of earlier parts with the same index.
+    /// All parts must have the same columns; `path` names the first part in errors.
+    pub fn merge(parts: Vec<ReportFile>, path: &Path) -> Result<ReportFile> {
+        let mut iter = parts.into_iter();
+        let Some(first) = iter.next() else {
+            return Err(Error::new(path, None, ErrorKind::Empty));
+        };
+        let mut rows: BTreeMap<i64, Vec<f64>> = BTreeMap::new();
+        let ncol = first.columns.len();
+        let mut out = ReportFile {
+            values: Vec::new(),
+            index: Vec::new(),
+            ..first.clone()
+        };
+        let insert = |p: &ReportFile, rows: &mut BTreeMap<i64, Vec<f64>>| -> usize {
+            let mut dup = 0;
+            for (r, &k) in p.index.iter().enumerate() {
+                let row: Vec<f64> = (0..ncol).map(|c| p.values[c][r]).collect();
+                if rows.insert(k, row).is_some() {
+                    dup += 1;
+                }
+            }
+            dup
+        };
+        insert(&first, &mut rows);
+        for p in iter {
+            if p.columns != first.columns || p.index_name != first.index_name {
+                return Err(Error::format(
+                    path,
+                    None,
+                    format!(
+                        "continuation file '{}' has columns {:?}, expected {:?} as in the first part",
+                        p.title, p.columns, first.columns
+                    ),
+                ));
+            }
+            out.duplicates_replaced += p.duplicates_replaced + insert(&p, &mut rows);
+            if p.truncated_line.is_some() {
+                out.truncated_line = p.truncated_line;
+            }
+        }
+        out.values = vec![Vec::with_capacity(rows.len()); ncol];
+        for (k, row) in rows {
+            out.index.push(k);
+            for (c, v) in row.into_iter().enumerate() {
+                out.values[c].push(v);
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// Parse the text of a report-definition file.
+pub fn parse(text: &str, path: &Path) -> Result<ReportFile> {
+    // (line number, trimmed content) of the non-blank lines; `lines()` strips `\n` and `\r\n`.
+    let lines: Vec<(usize, &str)> = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l.trim()))
+        .filter(|(_, l)| !l.is_empty())
+        .collect();
+    let Some(&(l1, title_line)) = lines.first() else {
+        return Err(Error::new(path, None, ErrorKind::Empty));
+    };
+    let title = match quoted_names(title_line).as_deref() {
+        Some([t]) if title_line.starts_with('"') && title_line.ends_with('"') => t.clone(),
+        _ => {
+            return Err(Error::format(
+                path,
+                Some(l1),
+                "expected the report-file name in double quotes on the first line",
+            ))
+        }
+    };
+    let Some(&(l2, line2)) = lines.get(1) else {
+        return Err(Error::format(
+            path,
+            None,
+            "file ends after the title: expected a quoted header on the next line",
+        ));
+    };
+    if !line2.starts_with('"') {
+        return Err(Error::format(
+            path,
+            Some(l2),
+            "expected a quoted header such as \"Iteration\" \"report-def\"",
+        ));
+    }
+    // Line 3, when it is a parenthesised list, is the authoritative header.
+    let (header_line, names, data_start) = match lines.get(2) {
+        Some(&(l3, line3)) if line3.starts_with('(') => {
+            if !line3.ends_with(')') {
+                return Err(Error::format(
+                    path,
+                    Some(l3),
+                    "expected the column list in parentheses, e.g. (\"Iteration\" \"fx\"), \
+                     found an unclosed list",
+                ));
+            }
+            let names = quoted_names(&line3[1..line3.len() - 1]);
+            (l3, names, 3)
+        }
+        _ => (l2, quoted_names(line2), 2),
+    };
+    let names = match names {
+        Some(n) if !n.is_empty() => n,
+        _ => {
+            return Err(Error::format(
+                path,
+                Some(header_line),
+                "expected a list of double-quoted column names",
+            ))
+        }
+    };
+    let index_name = names[0].clone();
+    let idx_lower = index_name.to_ascii_lowercase();
+    if idx_lower != "iteration" && idx_lower != "time step" {
+        return Err(Error::format(
+            path,
+            Some(header_line),
+            format!("expected the index column 'Iteration' or 'Time Step', found '{index_name}'"),
+        ));
+    }
+    let columns: Vec<String> = names[1..].to_vec();
+    let nfield = names.len();
+    let ends_with_newline = text.ends_with('\n');
+
+    let mut rows: BTreeMap<i64, Vec<f64>> = BTreeMap::new();
+    let mut duplicates = 0;
+    let mut truncated_line = None;
+    let data = &lines[data_start.min(lines.len())..];
+    for (k, &(ln, line)) in data.iter().enumerate() {
+        let is_last = k + 1 == data.len();
+        let fields: Vec<&str> = line.split_whitespace().collect();
+        if fields.len() > nfield {
+            return Err(Error::format(
+                path,
+                Some(ln),
+                format!(
+                    "expected {nfield} fields ({}), found {}",
+                    names.join(", "),
+                    fields.len()
+                ),
+            ));
+        }
+        if fields.len() < nfield {
+            if is_last {
+                truncated_line = Some(ln);
+                break;
+            }
+            return Err(Error::format(
+                path,
+                Some(ln),
+                format!("expected {nfield} fields, found {}", fields.len()),
+            ));
+        }
+        let parsed: Result<Vec<f64>> = fields.iter().map(|f| parse_f64(f, path, ln)).collect();
+        let parsed = match parsed {
+            Ok(p) => p,
+            // A partially written number on an unterminated last line is a truncation.
+            Err(e)
+                if is_last
+                    && !ends_with_newline
+                    && matches!(e.kind, ErrorKind::NotANumber { .. }) =>
+            {
+                truncated_line = Some(ln);
+                break;
+            }
+            Err(e) => return Err(e),
+        };
+        let idx = parsed[0];
+        if idx < 0.0 || idx.fract() != 0.0 || idx > 1e15 {
+            return Err(Error::format(
+                path,
+                Some(ln),
+                format!(
+                    "expected a whole non-negative {index_name} in the first field, found '{}'",
+                    fields[0]
+                ),
+            ));
+        }
+        if rows.insert(idx as i64, parsed[1..].to_vec()).is_some() {
+            duplicates += 1;
+        }
+    }
+    let mut index = Vec::with_capacity(rows.len());
+    let mut values = vec![Vec::with_capacity(rows.len()); columns.len()];
+    for (k, row) in rows {
+        index.push(k);
+        for (c, v) in row.into_iter().enumerate() {
+            values[c].push(v);
+        }
+    }
+    Ok(ReportFile {
+        title,
+        index_name,
+        columns,
+        index,
+        values,
+        truncated_line,
+        duplicates_replaced: duplicates,
+    })
+}

@@ -1,0 +1,19 @@
+//! # hydrofit — from CFD exports to trustworthy hydrodynamic coefficients
+//!
+//! The data pipeline around [`hydrosim`]: it reads a batch of ANSYS Fluent force/moment
+//! exports ([`fluent`]), reduces every run to a converged body-frame force and moment with
+//! convergence diagnostics ([`batch`]), and writes the samples table. [`synth`] makes a
+//! synthetic batch in real Fluent formats from a documented ground truth.
+//!
+//! Data flows one way: `fluent -> batch -> (fit -> coefficients) -> report`. Conventions
+//! (SNAME body frame, SI units, degrees only in files) are those of `hydrosim`'s crate doc.
+#![warn(missing_docs)]
+
+pub mod batch;
+pub mod cli;
+pub mod error;
+pub mod fluent;
+pub mod io;
+pub mod synth;
+
+pub use error::{Error, ErrorKind, Result};

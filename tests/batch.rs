@@ -1,0 +1,300 @@
+//! Batch loading: the synth round trip, transforms against hand-worked values, manifest and
+//! grid errors.
+
+use crate::write;
+use hydrofit::batch::{self, Status};
+use hydrofit::synth::{self, SynthOptions};
+
+#[test]
+fn synth_round_trip_recovers_the_converged_values_and_flags_non_converged_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let opts = SynthOptions::default();
+    let truth = synth::write_batch(dir.path(), &opts).unwrap();
+    let b = batch::load(dir.path()).unwrap();
+    assert_eq!(b.samples.len(), 120);
+    assert!(b.grid.missing.is_empty() && b.grid.extra.is_empty());
+    let mut formats = std::collections::BTreeSet::new();
+    for (s, t) in b.samples.iter().zip(&truth.runs) {
+        assert_eq!(s.case.file, t.file);
+        formats.insert(s.format);
+        assert_eq!(s.velocity, t.velocity, "{}", t.file);
+        assert_eq!(
+            s.status == Status::NotConverged,
+            !t.converged,
+            "{}: {:?}",
+            t.file,
+            s.notes
+        );
+        if !t.converged {
+            continue;
+        }
+        // The bound is the noise the generator put into the history: iteration noise over
+        // the window (10 sigma / sqrt(n)) plus what is left of the decaying oscillation,
+        // both relative to the run's scale, plus print rounding (6 digits in XY files).
+        let f_scale = t.tau_written[..3]
+            .iter()
+            .fold(0.0f64, |a, v| a.max(v.abs()));
+        let m_scale = t.tau_written[3..]
+            .iter()
+            .fold(1.2 * f_scale, |a, v| a.max(v.abs()));
+        let n = (opts.iterations as f64 * 0.1).max(50.0);
+        let k0 = opts.iterations as f64 - n;
+        let rel = 10.0 * opts.iteration_noise_rel / n.sqrt() + 0.05 * (-k0 / 120.0).exp() + 2e-6;
+        for i in 0..6 {
+            // Moments are moved by 0.6 m from the nose, so force errors enter them too.
+            let bound = if i < 3 {
+                rel * f_scale
+            } else {
+                rel * (m_scale + 0.6 * f_scale)
+            };
+            let err = (s.tau[i] - t.tau_written[i]).abs();
+            assert!(
+                err <= bound,
+                "{} comp {i}: {} vs {} (bound {bound:e})",
+                t.file,
+                s.tau[i],
+                t.tau_written[i]
+            );
+        }
+    }
+    assert_eq!(
+        formats.len(),
+        3,
+        "report files, force reports and XY files: {formats:?}"
+    );
+    let unchecked: Vec<_> = b
+        .with_status(Status::Unchecked)
+        .map(|s| s.case.file.clone())
+        .collect();
+    assert_eq!(
+        unchecked.len(),
+        2,
+        "single-print force reports: {unchecked:?}"
+    );
+}
+
+fn one_run_batch(toml: &str, run: &str) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "batch.toml", toml);
+    write(dir.path(), "runs/a.out", run);
+    write(
+        dir.path(),
+        "cases.csv",
+        "file,rudder_deg,axis,direction,speed_mps\nruns/a.out,0,y,+,0.5\n",
+    );
+    dir
+}
+
+const ONE_GRID: &str =
+    "[grid]\nrudder_deg = [0]\naxes = [\"y\"]\ndirections = [\"+\"]\nspeeds_mps = [0.5]\n";
+
+fn constant_run(names: &str, values: &str) -> String {
+    let mut s = format!("\"r\"\n\"Iteration\" \"x etc..\"\n(\"Iteration\" {names})\n");
+    for k in 1..=100 {
+        s.push_str(&format!("{k} {values}\n"));
+    }
+    s
+}
+
+#[test]
+fn frame_and_moment_centre_transforms_match_hand_worked_values() {
+    // CFD y up: body x = CFD x, body y = CFD z, body z = -CFD y; CFD origin at body (0.6, 0, 0);
+    // moments about the CFD origin. F_cfd = (1, 2, 3) N, M_cfd = (0.1, 0.2, 0.3) N m.
+    // Body: F = (1, 3, -2); M_C = (0.1, 0.3, -0.2); r_C = (0.6, 0, 0);
+    // r_C x F = (0*(-2) - 0*3, 0*1 - 0.6*(-2), 0.6*3 - 0*1) = (0, 1.2, 1.8);
+    // M_CO = (0.1, 1.5, 1.6). Inflow +y (up) at 0.5 m/s: body velocity w = +0.5 (moving down).
+    let toml = format!("[frame]\nbody_x = \"+x\"\nbody_y = \"+z\"\nbody_z = \"-y\"\ncfd_origin_m = [0.6, 0, 0]\n{ONE_GRID}");
+    let run = constant_run(
+        "\"fx-body\" \"fy-body\" \"fz-body\" \"mx-body\" \"my-body\" \"mz-body\"",
+        "1 2 3 0.1 0.2 0.3",
+    );
+    let dir = one_run_batch(&toml, &run);
+    let b = batch::load(dir.path()).unwrap();
+    let s = &b.samples[0];
+    let expect = [1.0, 3.0, -2.0, 0.1, 1.5, 1.6];
+    for (got, want) in s.tau.iter().zip(expect) {
+        assert!((got - want).abs() < 1e-12, "{:?}", s.tau);
+    }
+    assert_eq!(s.velocity, [0.0, 0.0, 0.5]);
+    assert_eq!(s.status, Status::Converged);
+}
+
+#[test]
+fn per_zone_columns_are_summed_and_overrides_name_columns() {
+    let run = constant_run(
+        "\"fx(hull)\" \"fx(rudder)\" \"side force\" \"fz\" \"mx\" \"my\" \"mz\" \"flow-time\"",
+        "1 0.5 2 3 0 0 0 7",
+    );
+    let dir = one_run_batch(&format!("[columns]\nfy = \"side force\"\n{ONE_GRID}"), &run);
+    let s = &batch::load(dir.path()).unwrap().samples[0];
+    assert_eq!(&s.tau[..3], &[1.5, 2.0, 3.0]);
+}
+
+#[test]
+fn missing_or_ambiguous_columns_list_what_was_found_and_the_fix() {
+    let run = constant_run("\"drag\" \"fy\" \"fz\" \"mx\" \"my\" \"mz\"", "1 2 3 0 0 0");
+    let dir = one_run_batch(ONE_GRID, &run);
+    let e = batch::load(dir.path()).unwrap_err().to_string();
+    assert!(e.contains("no column for fx"), "{e}");
+    assert!(
+        e.contains("'drag'") && e.contains("[columns]") && e.contains("fx = \"<column name>\""),
+        "{e}"
+    );
+    let run = constant_run(
+        "\"fx\" \"force-x\" \"fy\" \"fz\" \"mx\" \"my\" \"mz\"",
+        "1 1 2 3 0 0 0",
+    );
+    let dir = one_run_batch(ONE_GRID, &run);
+    let e = batch::load(dir.path()).unwrap_err().to_string();
+    assert!(e.contains("fx is ambiguous"), "{e}");
+}
+
+#[test]
+fn oscillating_and_short_histories_are_flagged() {
+    let mut run = String::from(
+        "\"r\"\n\"Iteration\" \"x\"\n(\"Iteration\" \"fx\" \"fy\" \"fz\" \"mx\" \"my\" \"mz\")\n",
+    );
+    for k in 1..=1000 {
+        let osc = if k % 2 == 0 { 1.02 } else { 0.98 };
+        run.push_str(&format!("{k} {osc} 0 0 0 0 0\n"));
+    }
+    let s = &batch::load(one_run_batch(ONE_GRID, &run).path())
+        .unwrap()
+        .samples[0];
+    assert_eq!(s.status, Status::NotConverged);
+    assert!(
+        (s.rel_half_range - 0.02 / 1.0).abs() < 1e-3,
+        "{}",
+        s.rel_half_range
+    );
+    let short = constant_run("\"fx\" \"fy\" \"fz\" \"mx\" \"my\" \"mz\"", "1 2 3 0 0 0")
+        .lines()
+        .take(23)
+        .collect::<Vec<_>>()
+        .join("\n");
+    let s = &batch::load(one_run_batch(ONE_GRID, &short).path())
+        .unwrap()
+        .samples[0];
+    assert_eq!(s.status, Status::NotConverged);
+    assert!(
+        s.notes.iter().any(|n| n.contains("fewer than 50")),
+        "{:?}",
+        s.notes
+    );
+}
+
+fn manifest_error(rows: &str) -> String {
+    let dir = tempfile::tempdir().unwrap();
+    write(
+        dir.path(),
+        "runs/a.out",
+        &constant_run("\"fx\" \"fy\" \"fz\" \"mx\" \"my\" \"mz\"", "1 2 3 0 0 0"),
+    );
+    write(
+        dir.path(),
+        "runs/b.out",
+        &constant_run("\"fx\" \"fy\" \"fz\" \"mx\" \"my\" \"mz\"", "1 2 3 0 0 0"),
+    );
+    write(
+        dir.path(),
+        "cases.csv",
+        &format!("file,rudder_deg,axis,direction,speed_mps\n{rows}"),
+    );
+    write(dir.path(), "batch.toml", "[grid]\nallow_partial = true\n");
+    batch::load(dir.path()).unwrap_err().to_string()
+}
+
+#[test]
+fn manifest_errors_name_the_line_and_what_was_expected() {
+    let e = manifest_error("runs/a.out,0,x,+,0.3\nruns/b.out,0,x,x,0.6\n");
+    assert!(
+        e.ends_with("cases.csv:3: direction must be + or -, found 'x'"),
+        "{e}"
+    );
+    let e = manifest_error("runs/a.out,0,q,+,0.3\n");
+    assert!(
+        e.ends_with("cases.csv:2: axis must be x, y or z, found 'q'"),
+        "{e}"
+    );
+    let e = manifest_error("../a.out,0,x,+,0.3\n");
+    assert!(
+        e.contains("cases.csv:2: file '../a.out' must be a relative path inside"),
+        "{e}"
+    );
+    let e = manifest_error("/etc/passwd,0,x,+,0.3\n");
+    assert!(
+        e.contains("cases.csv:2:") && e.contains("inside the batch folder"),
+        "{e}"
+    );
+    let e = manifest_error("runs/zz.out,0,x,+,0.3\n");
+    assert!(
+        e.contains("cases.csv:2: file 'runs/zz.out' does not exist"),
+        "{e}"
+    );
+    let e = manifest_error("runs/a.out,0,x,+,0.3\nruns/b.out,0,x,+,0.30\n");
+    assert!(
+        e.contains("cases.csv:3: duplicate run") && e.contains("line 2"),
+        "{e}"
+    );
+    let e = manifest_error("runs/a.out,0,x,+,0.3\nruns/a.out,0,x,+,0.6\n");
+    assert!(
+        e.contains("cases.csv:3: file 'runs/a.out' is already used on line 2"),
+        "{e}"
+    );
+    let e = manifest_error("runs/a.out,0,x,+,fast\n");
+    assert!(
+        e.contains("cases.csv:2: expected a number, found 'fast'"),
+        "{e}"
+    );
+    let e = manifest_error("runs/a.out,0,x,+,-0.3\n");
+    assert!(e.contains("speed_mps must be positive"), "{e}");
+    let e = manifest_error("");
+    assert!(e.contains("no runs"), "{e}");
+}
+
+#[test]
+fn a_partial_batch_is_refused_unless_allowed_and_says_what_is_missing() {
+    let dir = tempfile::tempdir().unwrap();
+    write(
+        dir.path(),
+        "runs/a.out",
+        &constant_run("\"fx\" \"fy\" \"fz\" \"mx\" \"my\" \"mz\"", "1 2 3 0 0 0"),
+    );
+    write(
+        dir.path(),
+        "cases.csv",
+        "file,rudder_deg,axis,direction,speed_mps\nruns/a.out,-5,x,+,0.3\n",
+    );
+    let e = batch::load(dir.path()).unwrap_err().to_string();
+    assert!(
+        e.contains("119 of the 120 expected runs are missing"),
+        "{e}"
+    );
+    assert!(e.contains("allow_partial"), "{e}");
+    write(dir.path(), "batch.toml", "[grid]\nallow_partial = true\n");
+    let b = batch::load(dir.path()).unwrap();
+    assert_eq!(b.grid.missing.len(), 119);
+    write(
+        dir.path(),
+        "cases.csv",
+        "file,rudder_deg,axis,direction,speed_mps\nruns/a.out,-3,x,+,0.3\n",
+    );
+    let b = batch::load(dir.path()).unwrap();
+    assert_eq!(b.grid.extra.len(), 1);
+}
+
+#[test]
+fn batch_toml_errors_name_the_line() {
+    let dir = one_run_batch("density_kg_m3 = 1025\n\n[frame]\nbody_x = \"+w\"\n", "x");
+    let e = batch::load(dir.path()).unwrap_err().to_string();
+    assert!(e.contains("frame.body_x") && e.contains("'+w'"), "{e}");
+    let dir = one_run_batch("density_kg_m3 = 1025\nunknown_key = 3\n", "x");
+    let e = batch::load(dir.path()).unwrap_err().to_string();
+    assert!(e.contains("batch.toml:2:"), "{e}");
+    let dir = one_run_batch(
+        "[frame]\nbody_x = \"+x\"\nbody_y = \"+y\"\nbody_z = \"-z\"\n",
+        "x",
+    );
+    let e = batch::load(dir.path()).unwrap_err().to_string();
+    assert!(e.contains("reflection"), "{e}");
+}

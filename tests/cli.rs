@@ -1,0 +1,95 @@
+//! The command line end to end: exit codes, no partial output, reproducible example batch.
+
+use crate::{root, write};
+use std::process::Command;
+
+fn hydrofit() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_hydrofit"))
+}
+
+#[test]
+fn ingest_writes_the_table_and_prints_the_summary() {
+    let out = tempfile::tempdir().unwrap();
+    let csv = out.path().join("samples.csv");
+    let o = hydrofit()
+        .args([
+            "ingest",
+            root().join("cfd_results/example").to_str().unwrap(),
+            "-o",
+        ])
+        .arg(&csv)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("120 runs read"), "{stdout}");
+    assert!(stdout.contains("2 not converged"), "{stdout}");
+    let df = hydrofit::batch::table::read_samples(&csv).unwrap();
+    assert_eq!(df.height(), 120);
+    for c in [
+        "file", "u", "v", "w", "X", "Y", "Z", "K", "M", "N", "status", "sha256", "fx_std",
+    ] {
+        assert!(df.column(c).is_ok(), "missing column {c}");
+    }
+}
+
+#[test]
+fn bad_input_exits_non_zero_names_the_place_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    write(
+        dir.path(),
+        "runs/a.out",
+        "\"r\"\n\"Iteration\" \"fx\"\n(\"Iteration\" \"fx\")\n1 2\n",
+    );
+    write(dir.path(), "cases.csv", "file,rudder_deg,axis,direction,speed_mps\nruns/a.out,0,x,+,0.3\nruns/a.out,0,x,sideways,0.3\n");
+    let csv = dir.path().join("out/samples.csv");
+    let o = hydrofit()
+        .arg("ingest")
+        .arg(dir.path())
+        .arg("-o")
+        .arg(&csv)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("cases.csv:3: direction must be + or -, found 'sideways'"),
+        "{err}"
+    );
+    assert!(!csv.exists());
+    assert!(!dir.path().join("out").exists());
+}
+
+#[test]
+fn synth_reproduces_the_committed_example_batch_byte_for_byte() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = hydrofit().arg("synth").arg(dir.path()).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let example = root().join("cfd_results/example");
+    let mut n = 0;
+    for entry in walk(dir.path()) {
+        let rel = entry.strip_prefix(dir.path()).unwrap();
+        let committed = std::fs::read(example.join(rel))
+            .unwrap_or_else(|_| panic!("{} not committed", rel.display()));
+        assert!(
+            committed == std::fs::read(&entry).unwrap(),
+            "{} differs",
+            rel.display()
+        );
+        n += 1;
+    }
+    assert!(n > 120, "{n} files");
+}
+
+fn walk(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
+    let mut out = Vec::new();
+    for e in std::fs::read_dir(dir).unwrap().flatten() {
+        let p = e.path();
+        if p.is_dir() {
+            out.extend(walk(&p));
+        } else {
+            out.push(p);
+        }
+    }
+    out
+}

@@ -1,0 +1,59 @@
+//! Property tests: the readers return errors on any input, never panic.
+
+use hydrofit::fluent;
+use proptest::prelude::*;
+use std::path::Path;
+
+const VALID: [&str; 3] = [
+    "\"r\"\n\"Iteration\" \"fx etc..\"\n(\"Iteration\" \"fx\" \"fy(hull)\" \"flow-time\")\n0 0 0 0\n1 1.5 -2e-3 0.1\n2 1.25 -2.5e-3 0.2\n",
+    "Forces\n   Forces [N]\nZone  Pressure Viscous Total\nhull (1 2 3) (0.1 0.2 0.3) (1.1 2.2 3.3)\n-----\nNet (1 2 3) (0.1 0.2 0.3) (1.1 2.2 3.3)\nMoments - Moment Center (0 0 0) Moment Axis (0 0 1)\n Moments [N-m]\nZone P V T\nhull 1 2 3\n---\nNet 1 2 3\n",
+    "(title \"t\")\n(labels \"x\" \"y\")\n((xy/key/label \"fx\")\n1\t2\n2 3\n)\n",
+];
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(400))]
+
+    #[test]
+    fn random_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..400)) {
+        let _ = fluent::parse_bytes(&bytes, Path::new("x"));
+    }
+
+    #[test]
+    fn random_text_never_panics(s in "[\"()a-zA-Z0-9 .eE+\\-\t\r\n]{0,300}") {
+        let _ = fluent::parse(&s, Path::new("x"));
+    }
+
+    #[test]
+    fn mutated_valid_files_never_panic(
+        which in 0usize..3,
+        edits in proptest::collection::vec((any::<prop::sample::Index>(), any::<u8>(), 0u8..3), 1..8),
+    ) {
+        let mut bytes = VALID[which].as_bytes().to_vec();
+        for (at, b, op) in edits {
+            if bytes.is_empty() { break; }
+            let i = at.index(bytes.len());
+            match op {
+                0 => bytes[i] = b,
+                1 => { bytes.remove(i); }
+                _ => bytes.insert(i, b),
+            }
+        }
+        let _ = fluent::parse_bytes(&bytes, Path::new("x"));
+    }
+
+    #[test]
+    fn truncating_a_valid_file_anywhere_never_panics(which in 0usize..3, cut in any::<prop::sample::Index>()) {
+        let v = VALID[which].as_bytes();
+        let _ = fluent::parse_bytes(&v[..cut.index(v.len() + 1).min(v.len())], Path::new("x"));
+    }
+
+    #[test]
+    fn random_manifests_never_panic(s in "[a-z0-9/.,+\\- \n\"]{0,200}") {
+        let dir = tempfile::tempdir().unwrap();
+        let _ = hydrofit::batch::manifest::parse(
+            &format!("file,rudder_deg,axis,direction,speed_mps\n{s}"),
+            Path::new("cases.csv"),
+            dir.path(),
+        );
+    }
+}
