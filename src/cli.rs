@@ -38,6 +38,18 @@ pub enum Command {
         #[arg(short, long)]
         output: Option<PathBuf>,
     },
+    /// Ingest a batch and fit the damping coefficients; write the coefficient file and the
+    /// Markdown fit report.
+    Fit {
+        /// The batch folder.
+        batch_dir: PathBuf,
+        /// Output coefficient file (default: coefficients/<batch>.json).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        /// Folder for the fit report (default: reports/<batch>).
+        #[arg(long)]
+        plots: Option<PathBuf>,
+    },
     /// Write a synthetic batch in real Fluent formats from the documented ground truth.
     Synth {
         /// Output folder.
@@ -127,11 +139,61 @@ fn ingest(dir: &Path, out: &Path) -> crate::Result<Batch> {
     Ok(b)
 }
 
+fn fit(dir: &Path, coef: &Path, report_dir: &Path) -> crate::Result<()> {
+    let b = batch::load(dir)?;
+    let (file, sum) = crate::fit::fit_batch(&b)?;
+    let mut notes = Vec::new();
+    for m in &sum.missing {
+        notes.push(format!("missing: {m}"));
+    }
+    for m in &sum.borrowed {
+        notes.push(format!("direction switching: {m}"));
+    }
+    for m in &sum.excluded {
+        notes.push(format!("excluded (not converged): {m}"));
+    }
+    let md = crate::fit::report::markdown(&file, &notes);
+    let report = report_dir.join("fit-report.md");
+    crate::fit::write_coefficients(&file, coef)?;
+    crate::io::write_atomic(&report, md.as_bytes())?;
+    let c = crate::fit::report::poor_counts(&file);
+    let fits: usize = file.sets.iter().map(|s| s.stats.len()).sum();
+    println!(
+        "fit: {} sets, {fits} component fits; poor fits: diagonal {} noise-dominated / {} outlier, cross {} noise-dominated / {} outlier, {} other",
+        file.sets.len(),
+        c.diagonal_noise,
+        c.diagonal_outlier,
+        c.cross_noise,
+        c.cross_outlier,
+        c.other
+    );
+    for n in &notes {
+        println!("  {n}");
+    }
+    println!("coefficients: {}", coef.display());
+    println!("fit report: {}", report.display());
+    Ok(())
+}
+
 fn execute(cmd: Command) -> crate::Result<()> {
     match cmd {
         Command::Run { batch, reports } => {
-            let out = reports.join(batch_name(&batch)).join("samples.csv");
-            ingest(&batch, &out)?;
+            let dir = reports.join(batch_name(&batch));
+            ingest(&batch, &dir.join("samples.csv"))?;
+            let coef = PathBuf::from("coefficients").join(format!("{}.json", batch_name(&batch)));
+            fit(&batch, &coef, &dir)?;
+        }
+        Command::Fit {
+            batch_dir,
+            output,
+            plots,
+        } => {
+            let coef = output.unwrap_or_else(|| {
+                PathBuf::from("coefficients").join(format!("{}.json", batch_name(&batch_dir)))
+            });
+            let dir =
+                plots.unwrap_or_else(|| PathBuf::from("reports").join(batch_name(&batch_dir)));
+            fit(&batch_dir, &coef, &dir)?;
         }
         Command::Ingest { batch_dir, output } => {
             let out = output.unwrap_or_else(|| {

@@ -12,6 +12,7 @@
 pub mod batch;
 pub mod cli;
 pub mod error;
+pub mod fit;
 pub mod fluent;
 pub mod io;
 pub mod synth;

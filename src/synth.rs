@@ -49,7 +49,7 @@ impl Default for SynthOptions {
             noise_rel: 0.002,
             noise_abs_force: 0.002,
             noise_abs_moment: 0.001,
-            iteration_noise_rel: 2e-5,
+            iteration_noise_rel: 5e-6,
         }
     }
 }
@@ -261,7 +261,7 @@ fn history(rng: &mut Rng, target: [f64; 6], n: usize, kind: History, noise: f64)
                 let scale = if c < 3 { f_scale } else { m_scale };
                 let mut y = target[c]
                     + (start[c] - target[c]) * (-kf / 60.0).exp()
-                    + 0.05 * scale * (-kf / 120.0).exp() * (kf / 6.0 + phase + c as f64).sin()
+                    + 0.05 * scale * (-kf / 60.0).exp() * (kf / 6.0 + phase + c as f64).sin()
                     + noise * scale * rng.normal();
                 match kind {
                     History::Settles => {}

@@ -37,9 +37,15 @@ fn synth_round_trip_recovers_the_converged_values_and_flags_non_converged_runs()
         let m_scale = t.tau_written[3..]
             .iter()
             .fold(1.2 * f_scale, |a, v| a.max(v.abs()));
-        let n = (opts.iterations as f64 * 0.1).max(50.0);
-        let k0 = opts.iterations as f64 - n;
-        let rel = 10.0 * opts.iteration_noise_rel / n.sqrt() + 0.05 * (-k0 / 120.0).exp() + 2e-6;
+        // A force report is one print (one sample), printed 200 iterations before the end at
+        // the earliest; a history is averaged over its window.
+        let window = (opts.iterations as f64 * 0.1).max(50.0);
+        let (n, k0) = if t.format == "force-report" {
+            (1.0, opts.iterations as f64 - 200.0)
+        } else {
+            (window, opts.iterations as f64 - window)
+        };
+        let rel = 10.0 * opts.iteration_noise_rel / n.sqrt() + 0.05 * (-k0 / 60.0).exp() + 2e-6;
         for i in 0..6 {
             // Moments are moved by 0.6 m from the nose, so force errors enter them too.
             let bound = if i < 3 {

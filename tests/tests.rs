@@ -2,6 +2,7 @@
 
 mod batch;
 mod cli;
+mod fit;
 mod props;
 mod readers;
 

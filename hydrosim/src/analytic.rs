@@ -258,3 +258,86 @@ mod tests {
         assert!((tau[3] + m.rudder_position[2] * y_r).abs() < 1e-12);
     }
 }
+
+/// Rotational damping `[K_p, M_q, N_r]` (N m s) and `[K_|p|p, M_|q|q, N_|r|r]` (N m s^2) of
+/// the hull by strip theory, and its 6x6 added-mass matrix.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RotationalDamping {
+    /// Linear terms `[K_p, M_q, N_r]`, N m s (negative).
+    pub linear: [f64; 3],
+    /// Quadratic terms `[K_|p|p, M_|q|q, N_|r|r]`, N m s^2 (negative).
+    pub quadratic: [f64; 3],
+}
+
+/// Skin-friction coefficient used for roll damping (turbulent flat plate, Re ~ 1e6).
+pub const ROLL_FRICTION_CF: f64 = 0.004;
+
+impl DragModel {
+    /// Strip theory for the cylinder: a section at x moving sideways at `x q` (or `x r`)
+    /// has cross-flow drag `1/2 rho C_D d |x q| x q` per unit length, so
+    /// `M_|q|q = N_|r|r = -1/2 rho C_D d * 2 (L/2)^4 / 4 = -rho C_D d L^4 / 64`; the linear
+    /// sway damping per unit length `Y_v / L` gives `M_q = N_r = Y_v L^2 / 12`. Roll: skin
+    /// friction on the wetted surface, `K_|p|p = -pi rho C_f r^4 L` ([`ROLL_FRICTION_CF`]),
+    /// no linear term.
+    pub fn rotational_damping(&self) -> RotationalDamping {
+        let (l, d) = (self.length, self.diameter);
+        let r = 0.5 * d;
+        let quad = -self.density * self.cd_cross * d * l.powi(4) / 64.0;
+        let lin_pitch = self.linear[2] * l * l / 12.0;
+        let lin_yaw = self.linear[1] * l * l / 12.0;
+        RotationalDamping {
+            linear: [0.0, lin_pitch, lin_yaw],
+            quadratic: [
+                -PI * self.density * ROLL_FRICTION_CF * r.powi(4) * l,
+                quad,
+                quad,
+            ],
+        }
+    }
+
+    /// Added-mass matrix `M_A` (positive definite; `M_A = -[X_udot ...]`) of the hull in the
+    /// body frame about CO. Cross-flow by strip theory with the 2-D circle's added mass
+    /// `rho pi r^2` per unit length: `-Y_vdot = -Z_wdot = rho pi r^2 L`,
+    /// `-M_qdot = -N_rdot = rho pi r^2 L^3 / 12`. Axial: Lamb's k1 of the prolate spheroid with
+    /// the same length and diameter, `-X_udot = k1 rho pi r^2 L`. Roll: 0 (circular section).
+    /// Couplings vanish by fore/aft symmetry about CO.
+    pub fn added_mass(&self) -> [[f64; 6]; 6] {
+        let (l, r) = (self.length, 0.5 * self.diameter);
+        let m_disp = self.density * PI * r * r * l;
+        let e = (1.0 - (2.0 * r / l).powi(2)).sqrt();
+        let alpha0 = 2.0 * (1.0 - e * e) / e.powi(3) * (0.5 * ((1.0 + e) / (1.0 - e)).ln() - e);
+        let k1 = alpha0 / (2.0 - alpha0);
+        let mut m = [[0.0; 6]; 6];
+        m[0][0] = k1 * m_disp;
+        m[1][1] = m_disp;
+        m[2][2] = m_disp;
+        m[4][4] = m_disp * l * l / 12.0;
+        m[5][5] = m_disp * l * l / 12.0;
+        m
+    }
+}
+
+#[cfg(test)]
+mod strip_tests {
+    use super::*;
+
+    #[test]
+    fn strip_theory_integrals_match_numeric_quadrature() {
+        let m = DragModel::default();
+        let (l, d) = (m.length, m.diameter);
+        // Midpoint rule of -1/2 rho Cd d |x|^3 over the length.
+        let n = 100_000;
+        let dx = l / n as f64;
+        let q: f64 = (0..n)
+            .map(|k| {
+                let x = -0.5 * l + (k as f64 + 0.5) * dx;
+                -0.5 * m.density * m.cd_cross * d * x.abs().powi(3) * dx
+            })
+            .sum();
+        let rd = m.rotational_damping();
+        assert!((rd.quadratic[2] - q).abs() < 1e-8 * q.abs());
+        // Lamb's k1 for L/D = 8.73 is about 0.03 (Fossen's table: 0.0279 at L/D = 8).
+        let k1 = m.added_mass()[0][0] / (m.density * PI * d * d / 4.0 * l);
+        assert!(k1 > 0.02 && k1 < 0.035, "k1 = {k1}");
+    }
+}

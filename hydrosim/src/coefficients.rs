@@ -1,11 +1,27 @@
-//! Damping coefficient sets keyed by velocity axis, direction and rudder angle.
+//! The coefficient file: damping sets keyed by velocity axis, direction and rudder angle,
+//! with fit statistics, the analytic rotational damping and added mass, and provenance.
 //!
 //! A set holds, for motion along one body-velocity axis `j` (u, v or w) in one direction
 //! (the sign of `nu_j`) at one rudder angle, the six-vectors `L` and `Q` of
 //! `tau_i = L_i nu_j + Q_i nu_j |nu_j|`, `tau = [X Y Z K M N]` in the body frame about CO.
+//! The translational damping at a velocity is the sum over the three axes (superposition,
+//! as in the report), plus the rotational terms `K_p p + K_|p|p p|p|` etc.
+//!
+//! Rudder angles between measured sets are interpolated linearly; an angle outside the
+//! measured range whose opposite is inside uses the hull's mirror symmetry in the x-z plane:
+//! `tau(delta, nu) = S tau(-delta, S nu)` with `S = diag(1, -1, 1, -1, 1, -1)` (v, p, r and
+//! Y, K, N change sign).
 
 use crate::frame::{Direction, VelocityAxis};
 use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Schema name written in every coefficient file.
+pub const SCHEMA: &str = "hydrofit.coefficients";
+/// Schema version.
+pub const VERSION: u32 = 1;
+/// Mirror signs of `[X Y Z K M N]` (and of `[u v w p q r]`) in the x-z plane.
+pub const MIRROR: [f64; 6] = [1.0, -1.0, 1.0, -1.0, 1.0, -1.0];
 
 /// One (rudder angle, axis, direction) set of translational damping coefficients.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -26,5 +42,263 @@ impl DampingSet {
     /// `tau` (N, N m) at the velocity component `nu_j` (m/s).
     pub fn force(&self, nu_j: f64) -> [f64; 6] {
         std::array::from_fn(|i| self.linear[i] * nu_j + self.quadratic[i] * nu_j * nu_j.abs())
+    }
+}
+
+/// A point a fit dropped, with the reason and the statistic that condemned it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DroppedPoint {
+    /// Velocity component nu_j of the point, m/s.
+    pub nu: f64,
+    /// The measured value, N or N m.
+    pub value: f64,
+    /// Why it was dropped.
+    pub reason: String,
+    /// Externally studentised residual of the point.
+    pub t: f64,
+    /// Its deviation from the prediction of the other points, relative to the series' max |tau|.
+    pub rel_deviation: f64,
+}
+
+/// Statistics of the fit of one component of one set.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+pub struct TermStats {
+    /// Standard errors of `[L, Q]`.
+    pub std_error: [f64; 2],
+    /// Covariance of L and Q.
+    pub cov_lq: f64,
+    /// Coefficient of determination (centred), NaN-free: 0 when undefined.
+    pub r2: f64,
+    /// Root-mean-square residual, N or N m.
+    pub rmse: f64,
+    /// RMSE divided by the series' largest |tau|.
+    pub nrmse: f64,
+    /// Largest |residual|, N or N m.
+    pub max_residual: f64,
+    /// Condition number of the design matrix.
+    pub condition: f64,
+    /// Points used.
+    pub n_points: usize,
+    /// Points dropped as outliers.
+    pub dropped: Vec<DroppedPoint>,
+    /// The series is noise-dominated: the model is not significant (coefficient near 0).
+    pub noise_dominated: bool,
+    /// The dissipativity constraint (L <= 0, Q <= 0) was active: solved as a QP.
+    pub constrained: bool,
+    /// Terms fixed at zero by the configuration.
+    pub fixed_zero: bool,
+}
+
+/// A fitted set: the coefficients and how they were obtained.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FittedSet {
+    /// The coefficients.
+    #[serde(flatten)]
+    pub set: DampingSet,
+    /// `cfd` (fitted from this direction's runs) or `other-direction` (no data in this
+    /// direction: the opposite direction's set is used).
+    pub source: String,
+    /// Per component X Y Z K M N (empty when `source` is not `cfd`).
+    pub stats: Vec<TermStats>,
+}
+
+/// Rotational damping, as stored.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Rotational {
+    /// `[K_p, M_q, N_r]`, N m s.
+    pub linear: [f64; 3],
+    /// `[K_|p|p, M_|q|q, N_|r|r]`, N m s^2.
+    pub quadratic: [f64; 3],
+    /// Where the values come from.
+    pub source: String,
+}
+
+/// Added mass, as stored.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AddedMass {
+    /// `M_A` (kg, kg m, kg m^2), positive definite, rows/columns u v w p q r.
+    pub matrix: [[f64; 6]; 6],
+    /// Where the values come from.
+    pub source: String,
+}
+
+/// One input file of the provenance.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Input {
+    /// Path relative to the batch folder.
+    pub file: String,
+    /// SHA-256, hex.
+    pub sha256: String,
+}
+
+/// Where a file came from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Provenance {
+    /// Tool name and version.
+    pub tool: String,
+    /// The batch folder as given.
+    pub batch: String,
+    /// Every input file with its SHA-256.
+    pub inputs: Vec<Input>,
+    /// The settings the fit ran with.
+    pub settings: serde_json::Value,
+}
+
+/// A coefficient file (`coefficients/<batch>.json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CoefficientFile {
+    /// [`SCHEMA`].
+    pub schema: String,
+    /// [`VERSION`].
+    pub version: u32,
+    /// Units and frames, in words.
+    pub conventions: String,
+    /// Fluid density, kg/m^3.
+    pub density_kg_m3: f64,
+    /// Translational damping sets, sorted by rudder angle, axis, direction.
+    pub sets: Vec<FittedSet>,
+    /// Rotational damping (analytic: the CFD runs have no rotation).
+    pub rotational: Rotational,
+    /// Added mass (analytic).
+    pub added_mass: AddedMass,
+    /// Provenance.
+    pub provenance: Provenance,
+}
+
+/// The conventions sentence every coefficient file carries.
+pub const CONVENTIONS: &str = "SI units (N, N m, m/s, rad/s; rudder angle in degrees). Body frame SNAME/Fossen: origin CO at the hull's geometric centre, x forward, y starboard, z down. tau_i = sum_j (L_ij nu_j + Q_ij nu_j |nu_j|), tau = [X Y Z K M N] about CO, nu = body velocity relative to the water; sets keyed by rudder angle, axis j and the sign of nu_j; dissipative diagonal terms are negative.";
+
+/// Errors of reading or using a coefficient file.
+#[derive(Debug, thiserror::Error)]
+pub enum CoefficientError {
+    /// The file could not be read.
+    #[error("{path}: {msg}")]
+    Read {
+        /// The file.
+        path: String,
+        /// What went wrong.
+        msg: String,
+    },
+    /// A set needed for an evaluation is missing.
+    #[error("no damping set for rudder {rudder_deg} deg, axis {axis}, direction {direction}")]
+    Missing {
+        /// Rudder angle, degrees.
+        rudder_deg: f64,
+        /// Axis.
+        axis: VelocityAxis,
+        /// Direction.
+        direction: Direction,
+    },
+}
+
+impl CoefficientFile {
+    /// Read and check a coefficient file (written by the pipeline or by hand).
+    pub fn read(path: &Path) -> Result<Self, CoefficientError> {
+        let err = |msg: String| CoefficientError::Read {
+            path: path.display().to_string(),
+            msg,
+        };
+        let text = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
+        let f: CoefficientFile =
+            serde_json::from_str(&text).map_err(|e| err(format!("line {}: {e}", e.line())))?;
+        if f.schema != SCHEMA || f.version != VERSION {
+            return Err(err(format!(
+                "expected schema {SCHEMA} version {VERSION}, found {} version {}",
+                f.schema, f.version
+            )));
+        }
+        Ok(f)
+    }
+
+    /// The measured rudder angles, ascending, degrees.
+    pub fn rudder_angles(&self) -> Vec<f64> {
+        let mut v: Vec<f64> = self.sets.iter().map(|s| s.set.rudder_deg).collect();
+        v.sort_by(f64::total_cmp);
+        v.dedup();
+        v
+    }
+
+    fn exact(&self, rudder_deg: f64, axis: VelocityAxis, dir: Direction) -> Option<&DampingSet> {
+        self.sets
+            .iter()
+            .map(|s| &s.set)
+            .find(|s| s.rudder_deg == rudder_deg && s.axis == axis && s.direction == dir)
+    }
+
+    /// The set at any rudder angle: linear interpolation between neighbouring measured
+    /// angles; mirror symmetry for an angle whose opposite is in the measured range.
+    pub fn set_at(
+        &self,
+        rudder_deg: f64,
+        axis: VelocityAxis,
+        dir: Direction,
+    ) -> Result<DampingSet, CoefficientError> {
+        let missing = CoefficientError::Missing {
+            rudder_deg,
+            axis,
+            direction: dir,
+        };
+        let angles = self.rudder_angles();
+        let (Some(&lo), Some(&hi)) = (angles.first(), angles.last()) else {
+            return Err(missing);
+        };
+        let inside = |d: f64| d >= lo - 1e-12 && d <= hi + 1e-12;
+        if !inside(rudder_deg) && inside(-rudder_deg) {
+            // tau(delta, nu) = S tau(-delta, S nu): nu_j flips with S_j.
+            let m_j = MIRROR[axis.index()];
+            let d2 = if m_j < 0.0 { dir.opposite() } else { dir };
+            let s = self.set_at(-rudder_deg, axis, d2)?;
+            return Ok(DampingSet {
+                rudder_deg,
+                axis,
+                direction: dir,
+                linear: std::array::from_fn(|i| MIRROR[i] * m_j * s.linear[i]),
+                quadratic: std::array::from_fn(|i| MIRROR[i] * m_j * s.quadratic[i]),
+            });
+        }
+        if !inside(rudder_deg) {
+            return Err(missing);
+        }
+        let k = angles.partition_point(|&a| a < rudder_deg - 1e-12);
+        let a1 = angles[k.min(angles.len() - 1)];
+        if (a1 - rudder_deg).abs() <= 1e-12 || k == 0 {
+            return self.exact(a1, axis, dir).cloned().ok_or(missing);
+        }
+        let a0 = angles[k - 1];
+        let (s0, s1) = match (self.exact(a0, axis, dir), self.exact(a1, axis, dir)) {
+            (Some(a), Some(b)) => (a, b),
+            _ => return Err(missing),
+        };
+        let w = (rudder_deg - a0) / (a1 - a0);
+        Ok(DampingSet {
+            rudder_deg,
+            axis,
+            direction: dir,
+            linear: std::array::from_fn(|i| (1.0 - w) * s0.linear[i] + w * s1.linear[i]),
+            quadratic: std::array::from_fn(|i| (1.0 - w) * s0.quadratic[i] + w * s1.quadratic[i]),
+        })
+    }
+
+    /// Damping force `[X Y Z K M N]` (N, N m) at body velocity `nu = [u v w p q r]` relative
+    /// to the water and rudder angle `rudder_deg`: translational sets by superposition over
+    /// u, v, w with direction switching, plus the rotational terms.
+    pub fn damping(&self, nu: [f64; 6], rudder_deg: f64) -> Result<[f64; 6], CoefficientError> {
+        let mut tau = [0.0; 6];
+        for axis in VelocityAxis::ALL {
+            let v = nu[axis.index()];
+            if v == 0.0 {
+                continue;
+            }
+            let f = self.set_at(rudder_deg, axis, Direction::of(v))?.force(v);
+            for i in 0..6 {
+                tau[i] += f[i];
+            }
+        }
+        for k in 0..3 {
+            let w = nu[3 + k];
+            tau[3 + k] +=
+                self.rotational.linear[k] * w + self.rotational.quadratic[k] * w * w.abs();
+        }
+        Ok(tau)
     }
 }

@@ -49,6 +49,8 @@ pub struct BatchConfig {
     pub forces: ForcesConfig,
     /// The expected grid of runs.
     pub grid: GridConfig,
+    /// Fit settings.
+    pub fit: FitConfig,
 }
 
 impl Default for BatchConfig {
@@ -62,6 +64,7 @@ impl Default for BatchConfig {
             convergence: ConvergenceConfig::default(),
             forces: ForcesConfig::default(),
             grid: GridConfig::default(),
+            fit: FitConfig::default(),
         }
     }
 }
@@ -201,6 +204,63 @@ impl Default for GridConfig {
     }
 }
 
+/// `[fit]`: outlier rejection and constraints of the coefficient fits.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FitConfig {
+    /// Significance of the outlier test: a point is dropped when its externally studentised
+    /// residual exceeds the two-sided Bonferroni critical value at `outlier_alpha / n`
+    /// (default 0.01) ...
+    pub outlier_alpha: f64,
+    /// ... and it deviates from the prediction of the other points by more than this fraction
+    /// of that prediction (default 0.05): statistical and practical significance.
+    pub outlier_min_deviation: f64,
+    /// A series whose model is not significant at this level (F test of L = Q = 0) is
+    /// noise-dominated: its coefficients are near 0 and no point is dropped (default 0.01).
+    pub noise_alpha: f64,
+    /// Never fewer points than this in a fit (default 3).
+    pub min_points: usize,
+    /// Require diagonal terms to be dissipative, L <= 0 and Q <= 0 (default true).
+    pub dissipative: bool,
+    /// Terms forced to zero, as `"component:axis"`, e.g. `"K:u"` (roll moment from surge).
+    pub zero: Vec<String>,
+}
+
+impl Default for FitConfig {
+    fn default() -> Self {
+        FitConfig {
+            outlier_alpha: 0.01,
+            outlier_min_deviation: 0.05,
+            noise_alpha: 0.01,
+            min_points: 3,
+            dissipative: true,
+            zero: Vec::new(),
+        }
+    }
+}
+
+impl FitConfig {
+    /// The zero terms as (component index 0..6, axis index 0..3).
+    pub fn zero_terms(&self, path: &Path) -> Result<Vec<(usize, usize)>> {
+        self.zero
+            .iter()
+            .map(|t| {
+                let (c, a) = t.split_once(':').unwrap_or((t, ""));
+                let ci = hydrosim::frame::FORCE_NAMES.iter().position(|n| *n == c.trim());
+                let ai = ["u", "v", "w"].iter().position(|n| *n == a.trim());
+                match (ci, ai) {
+                    (Some(c), Some(a)) => Ok((c, a)),
+                    _ => Err(Error::invalid(
+                        path,
+                        None,
+                        format!("fit.zero: expected \"COMPONENT:AXIS\" such as \"K:u\" (X Y Z K M N : u v w), found '{t}'"),
+                    )),
+                }
+            })
+            .collect()
+    }
+}
+
 /// A signed permutation from CFD to body coordinates: `body[i] = sign[i] * cfd[index[i]]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FrameMap {
@@ -288,6 +348,21 @@ impl BatchConfig {
                 "convergence.tolerance must be positive, found {}",
                 c.tolerance
             ));
+        }
+        self.fit.zero_terms(path)?;
+        let f = &self.fit;
+        if !(f.outlier_alpha > 0.0
+            && f.outlier_alpha < 1.0
+            && f.noise_alpha > 0.0
+            && f.noise_alpha < 1.0)
+            || f.min_points < 3
+            || f.outlier_min_deviation.is_nan()
+            || f.outlier_min_deviation < 0.0
+        {
+            return bad(
+                "fit: alphas must be in (0, 1), min_points at least 3, outlier_min_deviation >= 0"
+                    .into(),
+            );
         }
         if c.min_samples < 2 || c.force_report_prints < 2 {
             return bad(

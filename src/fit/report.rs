@@ -1,0 +1,142 @@
+//! The Markdown fit report: every fit with its statistics and flags, worst first, and the
+//! poor fits counted by kind (diagonal or cross term, noise-dominated or outlier).
+
+use hydrosim::coefficients::CoefficientFile;
+use hydrosim::frame::FORCE_NAMES;
+use std::fmt::Write as _;
+
+/// A fit is poor when its normalised RMSE exceeds this (before or after outlier removal it
+/// is counted by what made it poor).
+pub const POOR_NRMSE: f64 = 0.05;
+
+/// Counts of poor fits by kind.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct PoorCounts {
+    /// Diagonal terms that are noise-dominated.
+    pub diagonal_noise: usize,
+    /// Diagonal terms with a dropped outlier.
+    pub diagonal_outlier: usize,
+    /// Cross terms that are noise-dominated.
+    pub cross_noise: usize,
+    /// Cross terms with a dropped outlier.
+    pub cross_outlier: usize,
+    /// Other fits with NRMSE above [`POOR_NRMSE`].
+    pub other: usize,
+}
+
+/// Count the poor fits of a file.
+pub fn poor_counts(f: &CoefficientFile) -> PoorCounts {
+    let mut c = PoorCounts::default();
+    for s in &f.sets {
+        for (i, st) in s.stats.iter().enumerate() {
+            let diag = i == s.set.axis.index();
+            match (diag, st.noise_dominated, !st.dropped.is_empty()) {
+                (true, true, _) => c.diagonal_noise += 1,
+                (false, true, _) => c.cross_noise += 1,
+                (true, false, true) => c.diagonal_outlier += 1,
+                (false, false, true) => c.cross_outlier += 1,
+                _ if st.nrmse > POOR_NRMSE => c.other += 1,
+                _ => {}
+            }
+        }
+    }
+    c
+}
+
+/// The Markdown report.
+pub fn markdown(f: &CoefficientFile, notes: &[String]) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# Fit report: {}\n", f.provenance.batch);
+    let _ = writeln!(s, "{}\n", f.conventions);
+    let c = poor_counts(f);
+    let _ = writeln!(s, "## Poor fits by kind\n");
+    let _ = writeln!(
+        s,
+        "| kind | noise-dominated (coefficient near 0) | one bad point (dropped) |"
+    );
+    let _ = writeln!(s, "|---|---|---|");
+    let _ = writeln!(
+        s,
+        "| diagonal term | {} | {} |",
+        c.diagonal_noise, c.diagonal_outlier
+    );
+    let _ = writeln!(
+        s,
+        "| cross term | {} | {} |",
+        c.cross_noise, c.cross_outlier
+    );
+    let _ = writeln!(
+        s,
+        "\nOther fits with NRMSE > {:.0} %: {}.\n",
+        POOR_NRMSE * 100.0,
+        c.other
+    );
+    if !notes.is_empty() {
+        let _ = writeln!(s, "## Notes\n");
+        for n in notes {
+            let _ = writeln!(s, "- {n}");
+        }
+        s.push('\n');
+    }
+    let _ = writeln!(s, "## Every fit, worst first (by NRMSE)\n");
+    let _ = writeln!(s, "| rudder deg | axis | dir | comp | L | se(L) | Q | se(Q) | R^2 | NRMSE | max resid | cond | n | flags |");
+    let _ = writeln!(
+        s,
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+    );
+    let mut rows = Vec::new();
+    for set in &f.sets {
+        for (i, st) in set.stats.iter().enumerate() {
+            rows.push((st.nrmse, set, i, st));
+        }
+    }
+    rows.sort_by(|a, b| b.0.total_cmp(&a.0));
+    for (_, set, i, st) in rows {
+        let mut flags = Vec::new();
+        if st.noise_dominated {
+            flags.push("noise-dominated".to_string());
+        }
+        for d in &st.dropped {
+            flags.push(format!("dropped nu={} ({})", d.nu, d.reason));
+        }
+        if st.constrained {
+            flags.push("constrained (QP)".into());
+        }
+        if st.fixed_zero {
+            flags.push("fixed 0".into());
+        }
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {:.4e} | {:.2e} | {:.4e} | {:.2e} | {:.5} | {:.2e} | {:.2e} | {:.1} | {} | {} |",
+            set.set.rudder_deg,
+            set.set.axis,
+            set.set.direction,
+            FORCE_NAMES[i],
+            set.set.linear[i],
+            st.std_error[0],
+            set.set.quadratic[i],
+            st.std_error[1],
+            st.r2,
+            st.nrmse,
+            st.max_residual,
+            st.condition,
+            st.n_points,
+            flags.join("; ")
+        );
+    }
+    let borrowed: Vec<_> = f.sets.iter().filter(|x| x.source != "cfd").collect();
+    if !borrowed.is_empty() {
+        let _ = writeln!(
+            s,
+            "\n## Sets without data (copied from the other direction)\n"
+        );
+        for b in borrowed {
+            let _ = writeln!(
+                s,
+                "- rudder {} deg, axis {}, direction {}",
+                b.set.rudder_deg, b.set.axis, b.set.direction
+            );
+        }
+    }
+    s
+}

@@ -1,0 +1,303 @@
+//! Fitting: agreement with the ground truth of the example batch, outliers, the constrained
+//! path against the analytic solution, partial batches, and the mirror / interpolation
+//! identities of the coefficient file.
+
+use crate::{root, write};
+use hydrofit::batch;
+use hydrofit::fit::{self, FitConfig};
+use hydrofit::synth::Truth;
+use hydrosim::coefficients::{CoefficientFile, MIRROR};
+use hydrosim::frame::{Direction, VelocityAxis};
+
+fn example() -> (CoefficientFile, Truth) {
+    let dir = root().join("cfd_results/example");
+    let b = batch::load(&dir).unwrap();
+    let (f, _) = fit::fit_batch(&b).unwrap();
+    let truth: Truth =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("ground_truth.json")).unwrap())
+            .unwrap();
+    (f, truth)
+}
+
+/// The sampling standard deviation of the OLS estimates of one series under the noise the
+/// generator injected (sigma_k = noise_rel |tau_k| + abs, independent): the sandwich
+/// (X'X)^-1 X' diag(sigma^2) X (X'X)^-1 from the ground truth, not from the fit.
+fn true_se(nu: &[f64], sigma: &[f64]) -> [f64; 2] {
+    let d: Vec<[f64; 2]> = nu.iter().map(|&v| [v, v * v.abs()]).collect();
+    let (mut a, mut m) = ([[0.0; 2]; 2], [[0.0; 2]; 2]);
+    for (x, s) in d.iter().zip(sigma) {
+        for r in 0..2 {
+            for c in 0..2 {
+                a[r][c] += x[r] * x[c];
+                m[r][c] += x[r] * x[c] * s * s;
+            }
+        }
+    }
+    let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+    let inv = [
+        [a[1][1] / det, -a[0][1] / det],
+        [-a[1][0] / det, a[0][0] / det],
+    ];
+    let mul = |p: [[f64; 2]; 2], q: [[f64; 2]; 2]| -> [[f64; 2]; 2] {
+        std::array::from_fn(|r| std::array::from_fn(|c| p[r][0] * q[0][c] + p[r][1] * q[1][c]))
+    };
+    let cov = mul(mul(inv, m), inv);
+    [cov[0][0].sqrt(), cov[1][1].sqrt()]
+}
+
+#[test]
+fn fitted_coefficients_agree_with_the_ground_truth() {
+    let (f, truth) = example();
+    assert_eq!(f.sets.len(), truth.sets.len());
+    let o = &truth.options;
+    let (mut worst_diag, mut worst_z): (f64, f64) = (0.0, 0.0);
+    for t in &truth.sets {
+        let s = f
+            .sets
+            .iter()
+            .find(|s| {
+                s.set.rudder_deg == t.rudder_deg
+                    && s.set.axis == t.axis
+                    && s.set.direction == t.direction
+            })
+            .expect("set fitted");
+        for i in 0..6 {
+            let st = &s.stats[i];
+            // The runs this series was fitted from: this set's, less the dropped and the
+            // non-converged ones.
+            let runs: Vec<_> = truth
+                .runs
+                .iter()
+                .filter(|r| r.rudder_deg == t.rudder_deg && r.converged)
+                .filter(|r| {
+                    let v = r.velocity[t.axis.index()];
+                    v != 0.0 && (v > 0.0) == (t.direction == Direction::Positive)
+                })
+                .filter(|r| {
+                    !st.dropped
+                        .iter()
+                        .any(|d| d.nu == r.velocity[t.axis.index()])
+                })
+                .collect();
+            assert_eq!(runs.len(), st.n_points);
+            let nu: Vec<f64> = runs.iter().map(|r| r.velocity[t.axis.index()]).collect();
+            let abs = if i < 3 {
+                o.noise_abs_force
+            } else {
+                o.noise_abs_moment
+            };
+            let sigma: Vec<f64> = runs
+                .iter()
+                .map(|r| o.noise_rel * r.tau_model[i].abs() + abs)
+                .collect();
+            let se = true_se(&nu, &sigma);
+            for (k, (got, want)) in [
+                (s.set.linear[i], t.linear[i]),
+                (s.set.quadratic[i], t.quadratic[i]),
+            ]
+            .into_iter()
+            .enumerate()
+            {
+                let z = (got - want).abs() / se[k];
+                worst_z = worst_z.max(z);
+                assert!(
+                    z <= 3.5,
+                    "rudder {} {} {} comp {i} term {k}: {got} vs {want}, true se {}",
+                    t.rudder_deg,
+                    t.axis,
+                    t.direction,
+                    se[k]
+                );
+            }
+            if i == t.axis.index() {
+                let rel = (s.set.quadratic[i] - t.quadratic[i]).abs() / t.quadratic[i].abs();
+                worst_diag = worst_diag.max(rel);
+                // The force over the campaign's speed range, where L and Q act together.
+                for v in [0.3, 0.9, 1.5] {
+                    let nu = v * t.direction.sign();
+                    let (got, want) = (s.set.force(nu)[i], t.force(nu)[i]);
+                    assert!(
+                        (got - want).abs() <= 0.02 * want.abs(),
+                        "diagonal force at {nu}: {got} vs {want}"
+                    );
+                }
+            }
+        }
+    }
+    eprintln!("worst diagonal Q error {worst_diag:.4}, worst |error| / true se {worst_z:.2}");
+    assert!(worst_diag < 0.02, "worst diagonal Q error {worst_diag}");
+}
+
+#[test]
+fn every_injected_outlier_is_found_and_no_clean_point_is_dropped() {
+    let (f, truth) = example();
+    let mut dropped = Vec::new();
+    for s in &f.sets {
+        for (i, st) in s.stats.iter().enumerate() {
+            for d in &st.dropped {
+                dropped.push((s.set.rudder_deg, s.set.axis.index(), d.nu, i));
+            }
+        }
+    }
+    let comp = |o: &str| {
+        ["X", "Y", "Z", "K", "M", "N"]
+            .iter()
+            .position(|c| o.starts_with(c))
+            .unwrap()
+    };
+    let mut injected: Vec<_> = truth
+        .runs
+        .iter()
+        .filter_map(|r| {
+            let o = r.outlier.as_ref()?;
+            let j = (0..3).find(|&k| r.velocity[k] != 0.0).unwrap();
+            Some((r.rudder_deg, j, r.velocity[j], comp(o)))
+        })
+        .collect();
+    injected.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    dropped.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    assert_eq!(injected.len(), 3);
+    assert_eq!(dropped, injected);
+}
+
+#[test]
+fn dissipativity_qp_matches_the_analytic_solution() {
+    // y = +2 nu - 10 nu|nu| exactly: the unconstrained fit has L = +2 > 0. With L <= 0 the
+    // KKT solution is L = 0 and Q = (x2'y)/(x2'x2), provided d/dL >= 0 there.
+    let nu = [0.3, 0.6, 0.9, 1.2, 1.5];
+    let y: Vec<f64> = nu.iter().map(|v| 2.0 * v - 10.0 * v * v).collect();
+    let (x1y, x2y, x2x2, x1x2) = nu.iter().zip(&y).fold((0.0, 0.0, 0.0, 0.0), |a, (v, t)| {
+        (
+            a.0 + v * t,
+            a.1 + v * v * t,
+            a.2 + v.powi(4),
+            a.3 + v.powi(3),
+        )
+    });
+    let q = x2y / x2x2;
+    // Multiplier of the active bound: -(d/dL) of 1/2||X b - y||^2 at (0, q) must be >= 0.
+    assert!(x1y - x1x2 * q >= 0.0);
+    let b = fit::dissipative_qp(&nu, &y).unwrap();
+    assert!(
+        b[0].abs() < 1e-6 && (b[1] - q).abs() < 1e-6 * q.abs(),
+        "{b:?} vs (0, {q})"
+    );
+    let (beta, st) = fit::fit_series(&nu, &y, true, false, &FitConfig::default());
+    assert!(st.constrained);
+    assert_eq!(beta[0], 0.0);
+    assert!((beta[1] - q).abs() < 1e-12 * q.abs());
+    // A cross term is not constrained.
+    let (beta, st) = fit::fit_series(&nu, &y, false, false, &FitConfig::default());
+    assert!(!st.constrained && (beta[0] - 2.0).abs() < 1e-9);
+}
+
+#[test]
+fn a_partial_batch_fits_and_says_what_is_missing() {
+    let src = root().join("cfd_results/example");
+    let dir = tempfile::tempdir().unwrap();
+    let mut cases = String::from("file,rudder_deg,axis,direction,speed_mps\n");
+    for line in std::fs::read_to_string(src.join("cases.csv"))
+        .unwrap()
+        .lines()
+        .skip(1)
+    {
+        let f: Vec<&str> = line.split(',').collect();
+        if f[1] == "-5" && f[2] == "x" {
+            cases.push_str(line);
+            cases.push('\n');
+            let data = std::fs::read(src.join(f[0])).unwrap();
+            std::fs::create_dir_all(dir.path().join("runs")).unwrap();
+            std::fs::write(dir.path().join(f[0]), data).unwrap();
+        }
+    }
+    write(dir.path(), "cases.csv", &cases);
+    let toml = std::fs::read_to_string(src.join("batch.toml")).unwrap();
+    write(
+        dir.path(),
+        "batch.toml",
+        &format!("{toml}\n[grid]\nallow_partial = true\n"),
+    );
+    let b = batch::load(dir.path()).unwrap();
+    assert_eq!(b.grid.missing.len(), 110);
+    let (f, sum) = fit::fit_batch(&b).unwrap();
+    assert_eq!(f.sets.len(), 2, "rudder -5, axis u, both directions");
+    assert_eq!(sum.missing.len(), 2, "{:?}", sum.missing); // axes v and w
+                                                           // One direction only: the other is borrowed and flagged.
+    let mut cases1 = String::from("file,rudder_deg,axis,direction,speed_mps\n");
+    for l in cases.lines().skip(1).filter(|l| l.contains(",+,")) {
+        cases1.push_str(l);
+        cases1.push('\n');
+    }
+    write(dir.path(), "cases.csv", &cases1);
+    let b = batch::load(dir.path()).unwrap();
+    let (f, sum) = fit::fit_batch(&b).unwrap();
+    assert_eq!(sum.borrowed.len(), 1);
+    let other = f
+        .sets
+        .iter()
+        .find(|s| s.source == "other-direction")
+        .unwrap();
+    assert_eq!(
+        other.set.direction,
+        Direction::Positive,
+        "inflow +x is body u < 0, so u > 0 is borrowed"
+    );
+}
+
+#[test]
+fn mirror_and_interpolation_identities_hold() {
+    let (f, _) = example();
+    // Interpolation reproduces measured sets and is linear between them.
+    let a = f
+        .set_at(-5.0, VelocityAxis::U, Direction::Positive)
+        .unwrap();
+    let b = f
+        .set_at(-7.5, VelocityAxis::U, Direction::Positive)
+        .unwrap();
+    let m = f
+        .set_at(-6.25, VelocityAxis::U, Direction::Positive)
+        .unwrap();
+    for i in 0..6 {
+        assert!((m.quadratic[i] - 0.5 * (a.quadratic[i] + b.quadratic[i])).abs() < 1e-12);
+    }
+    // tau(delta, nu) = S tau(-delta, S nu) for velocities in every direction.
+    for nu in [
+        [0.7, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [-0.4, 0.3, -0.2, 0.1, -0.05, 0.2],
+        [0.2, -0.6, 0.5, -0.1, 0.1, -0.3],
+    ] {
+        for delta in [5.0, 7.5, 8.0, 10.0] {
+            let t = f.damping(nu, delta).unwrap();
+            let snu: [f64; 6] = std::array::from_fn(|i| MIRROR[i] * nu[i]);
+            let t2 = f.damping(snu, -delta).unwrap();
+            for i in 0..6 {
+                assert!(
+                    (t[i] - MIRROR[i] * t2[i]).abs() < 1e-12,
+                    "delta {delta} comp {i}"
+                );
+            }
+        }
+    }
+    assert!(f.damping([0.5, 0.0, 0.0, 0.0, 0.0, 0.0], 12.0).is_err());
+}
+
+#[test]
+fn the_coefficient_file_round_trips_and_reruns_are_byte_identical() {
+    let b = batch::load(&root().join("cfd_results/example")).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let (p1, p2) = (dir.path().join("a.json"), dir.path().join("b.json"));
+    let (f, _) = fit::fit_batch(&b).unwrap();
+    fit::write_coefficients(&f, &p1).unwrap();
+    let (f2, _) =
+        fit::fit_batch(&batch::load(&root().join("cfd_results/example")).unwrap()).unwrap();
+    fit::write_coefficients(&f2, &p2).unwrap();
+    assert_eq!(std::fs::read(&p1).unwrap(), std::fs::read(&p2).unwrap());
+    let back = CoefficientFile::read(&p1).unwrap();
+    assert_eq!(back, f);
+    // The committed coefficient file is what `hydrofit run` writes.
+    assert_eq!(
+        std::fs::read(&p1).unwrap(),
+        std::fs::read(root().join("coefficients/example.json")).unwrap()
+    );
+    assert!(back.added_mass.matrix[1][1] > 0.0 && back.rotational.quadratic[2] < 0.0);
+}
