@@ -1,5 +1,6 @@
 //! Benchmarks (plain harness, release build): `cargo bench --bench pipeline`.
-//! Ingest of the 120-run example batch (read, parse, converge, transform, table).
+//! Ingest of the 120-run example batch (read, parse, converge, transform, table), the fits,
+//! and the fit plots, as separate figures.
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -20,7 +21,17 @@ fn main() {
     time("ingest example batch (120 runs)", 20, || {
         hydrofit::batch::load(&example).expect("example batch loads")
     });
+    time("ingest + fit (144 component fits)", 10, || {
+        let b = hydrofit::batch::load(&example).unwrap();
+        hydrofit::fit::fit_batch(&b).unwrap()
+    });
     let b = hydrofit::batch::load(&example).unwrap();
+    time("fit only", 20, || hydrofit::fit::fit_batch(&b).unwrap());
+    let (coef, _) = hydrofit::fit::fit_batch(&b).unwrap();
+    let plots = std::env::temp_dir().join("hydrofit-bench-plots");
+    time("fit plots (31 PNG files)", 3, || {
+        hydrofit::report::fit_plots::write_all(&b, &coef, &plots).unwrap()
+    });
     let out = std::env::temp_dir().join("hydrofit-bench-samples.csv");
     time("write samples table (polars CSV)", 50, || {
         hydrofit::batch::table::write_samples(&b, &out).unwrap()

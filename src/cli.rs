@@ -20,8 +20,9 @@ pub struct Cli {
 /// The commands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Run the main job on the bundled example batch (cfd_results/example): ingest and
-    /// write the samples table.
+    /// Run the main job on the bundled example batch (cfd_results/example): ingest, write
+    /// the samples table, fit the coefficients (coefficients/<batch>.json), write the fit
+    /// report and plots.
     Run {
         /// The batch folder.
         #[arg(long, default_value = "cfd_results/example")]
@@ -46,9 +47,12 @@ pub enum Command {
         /// Output coefficient file (default: coefficients/<batch>.json).
         #[arg(short, long)]
         output: Option<PathBuf>,
-        /// Folder for the fit report (default: reports/<batch>).
+        /// Write the fit-quality plots (PNG) into this folder.
         #[arg(long)]
         plots: Option<PathBuf>,
+        /// Folder for the Markdown fit report (default: reports/<batch>).
+        #[arg(long)]
+        report_dir: Option<PathBuf>,
     },
     /// Write a synthetic batch in real Fluent formats from the documented ground truth.
     Synth {
@@ -139,7 +143,7 @@ fn ingest(dir: &Path, out: &Path) -> crate::Result<Batch> {
     Ok(b)
 }
 
-fn fit(dir: &Path, coef: &Path, report_dir: &Path) -> crate::Result<()> {
+fn fit(dir: &Path, coef: &Path, report_dir: &Path, plots: Option<&Path>) -> crate::Result<()> {
     let b = batch::load(dir)?;
     let (file, sum) = crate::fit::fit_batch(&b)?;
     let mut notes = Vec::new();
@@ -172,6 +176,10 @@ fn fit(dir: &Path, coef: &Path, report_dir: &Path) -> crate::Result<()> {
     }
     println!("coefficients: {}", coef.display());
     println!("fit report: {}", report.display());
+    if let Some(p) = plots {
+        let files = crate::report::fit_plots::write_all(&b, &file, p)?;
+        println!("fit plots: {} PNG files in {}", files.len(), p.display());
+    }
     Ok(())
 }
 
@@ -181,19 +189,20 @@ fn execute(cmd: Command) -> crate::Result<()> {
             let dir = reports.join(batch_name(&batch));
             ingest(&batch, &dir.join("samples.csv"))?;
             let coef = PathBuf::from("coefficients").join(format!("{}.json", batch_name(&batch)));
-            fit(&batch, &coef, &dir)?;
+            fit(&batch, &coef, &dir, Some(&dir.join("plots")))?;
         }
         Command::Fit {
             batch_dir,
             output,
             plots,
+            report_dir,
         } => {
             let coef = output.unwrap_or_else(|| {
                 PathBuf::from("coefficients").join(format!("{}.json", batch_name(&batch_dir)))
             });
             let dir =
-                plots.unwrap_or_else(|| PathBuf::from("reports").join(batch_name(&batch_dir)));
-            fit(&batch_dir, &coef, &dir)?;
+                report_dir.unwrap_or_else(|| PathBuf::from("reports").join(batch_name(&batch_dir)));
+            fit(&batch_dir, &coef, &dir, plots.as_deref())?;
         }
         Command::Ingest { batch_dir, output } => {
             let out = output.unwrap_or_else(|| {

@@ -15,6 +15,7 @@ pub mod error;
 pub mod fit;
 pub mod fluent;
 pub mod io;
+pub mod report;
 pub mod synth;
 
 pub use error::{Error, ErrorKind, Result};

@@ -301,3 +301,21 @@ fn the_coefficient_file_round_trips_and_reruns_are_byte_identical() {
     );
     assert!(back.added_mass.matrix[1][1] > 0.0 && back.rotational.quadratic[2] < 0.0);
 }
+
+#[test]
+fn fit_plots_are_written_as_png_files_of_the_stated_size() {
+    let b = batch::load(&root().join("cfd_results/example")).unwrap();
+    let (f, _) = fit::fit_batch(&b).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let files = hydrofit::report::fit_plots::write_all(&b, &f, dir.path()).unwrap();
+    assert_eq!(files.len(), 24 + 4 + 3);
+    for p in &files {
+        let bytes = std::fs::read(p).unwrap();
+        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{}", p.display());
+        let w = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
+        assert!(w >= 1800, "{} is {w} px wide", p.display());
+    }
+    // Only the finished files are left: no temporary files.
+    let n = std::fs::read_dir(dir.path()).unwrap().count();
+    assert_eq!(n, files.len());
+}

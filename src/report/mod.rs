@@ -1,0 +1,76 @@
+//! PNG plots (plotters, with an embedded DejaVu Sans so no system font library is needed)
+//! and Markdown reports. This stage reads results and computes nothing the numbers depend on.
+
+pub mod fit_plots;
+
+use crate::error::{Error, Result};
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+use std::sync::Once;
+
+static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+static REGISTER: Once = Once::new();
+
+/// Register the embedded font under `sans-serif` (once per process).
+pub fn register_font() {
+    REGISTER.call_once(|| {
+        // The font is vendored and valid; a failure would show as a drawing error later.
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+    });
+}
+
+/// A PNG written atomically: draw into a temporary `.png` beside the target, then rename.
+pub struct Png {
+    target: PathBuf,
+    tmp: PathBuf,
+}
+
+impl Png {
+    /// Prepare a PNG at `target` (its folder is created).
+    pub fn new(target: &Path) -> Result<Self> {
+        register_font();
+        let parent = target.parent().unwrap_or(Path::new("."));
+        std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
+        let name = target
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let tmp = parent.join(format!(".{name}.tmp-{}.png", std::process::id()));
+        Ok(Png {
+            target: target.to_path_buf(),
+            tmp,
+        })
+    }
+
+    /// The drawing area of the temporary file.
+    pub fn area(&self, size: (u32, u32)) -> DrawingArea<BitMapBackend<'_>, plotters::coord::Shift> {
+        BitMapBackend::new(&self.tmp, size).into_drawing_area()
+    }
+
+    /// Rename the finished file into place (after the drawing area was presented and dropped).
+    pub fn finish(self) -> Result<PathBuf> {
+        std::fs::rename(&self.tmp, &self.target).map_err(|e| {
+            let _ = std::fs::remove_file(&self.tmp);
+            Error::io(&self.target, e)
+        })?;
+        Ok(self.target)
+    }
+
+    /// Remove the temporary file after a drawing error, and turn the error into ours.
+    pub fn fail(&self, e: impl std::fmt::Display) -> Error {
+        let _ = std::fs::remove_file(&self.tmp);
+        Error::format(&self.target, None, format!("plot: {e}"))
+    }
+}
+
+/// A range padded by 8 % on each side (and made non-empty).
+pub fn padded(lo: f64, hi: f64) -> std::ops::Range<f64> {
+    let (lo, hi) = if lo.is_finite() && hi.is_finite() {
+        (lo, hi)
+    } else {
+        (0.0, 1.0)
+    };
+    let span = (hi - lo).abs().max(1e-9 * (lo.abs() + hi.abs())).max(1e-12);
+    let pad = 0.08 * span;
+    (lo - pad)..(hi + pad)
+}
