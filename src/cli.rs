@@ -54,6 +54,68 @@ pub enum Command {
         #[arg(long)]
         report_dir: Option<PathBuf>,
     },
+    /// Buoyancy lookup table (displaced volume, centre of buoyancy) over depth and pitch, by
+    /// quadrature: JSON for hydrosim and CSV for other tools, plus plots.
+    Buoyancy {
+        /// Hull TOML (default: the report's cylinder).
+        #[arg(long)]
+        hull: Option<PathBuf>,
+        /// Output JSON (default: reports/tables/buoyancy-<hull>.json; the CSV goes beside it).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        /// The report's grid (depth 0 to 6 m at 1 mm, pitch 0 to 90 at 1 degree) instead of
+        /// the default (fully emerged to fully submerged, pitch -90 to 90).
+        #[arg(long)]
+        report_grid: bool,
+        /// Write heat maps and curves (PNG) into this folder.
+        #[arg(long)]
+        plots: Option<PathBuf>,
+        /// Also write a binary STL mesh of the hull here.
+        #[arg(long)]
+        stl: Option<PathBuf>,
+    },
+    /// Cross-check the quadrature against CAD measurements or an STL mesh; exits with code 1
+    /// when a pose is beyond tolerance.
+    Crosscheck {
+        /// Hull TOML (default: the report's cylinder).
+        #[arg(long)]
+        hull: Option<PathBuf>,
+        /// CAD CSV: z0_m,theta_deg,volume_m3,xb_m,zb_m (other columns ignored).
+        #[arg(long, conflicts_with = "stl", required_unless_present = "stl")]
+        cad: Option<PathBuf>,
+        /// STL mesh of the hull in the body frame (ASCII or binary).
+        #[arg(long)]
+        stl: Option<PathBuf>,
+        /// Output CSV of the per-pose errors (default: reports/crosscheck/<input>.csv; a PNG
+        /// goes beside it).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        /// Tolerance on the volume, relative (default 1e-3 for CAD, 1e-3 of the hull volume
+        /// for a mesh).
+        #[arg(long, default_value_t = 1e-3)]
+        tol_volume: f64,
+        /// Tolerance on the centre of buoyancy, m.
+        #[arg(long, default_value_t = 1e-3)]
+        tol_position: f64,
+    },
+    /// Floating equilibrium (depth of CO and trim) for a mass and centre of gravity.
+    Equilibrium {
+        /// Hull TOML (default: the report's cylinder).
+        #[arg(long)]
+        hull: Option<PathBuf>,
+        /// Mass, kg.
+        #[arg(long, default_value_t = 17.5)]
+        mass: f64,
+        /// Centre of gravity, body x, m.
+        #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+        cog_x: f64,
+        /// Centre of gravity, body z (down), m.
+        #[arg(long, default_value_t = 0.02, allow_hyphen_values = true)]
+        cog_z: f64,
+        /// Water density, kg/m^3.
+        #[arg(long, default_value_t = 1025.0)]
+        density: f64,
+    },
     /// Write a synthetic batch in real Fluent formats from the documented ground truth.
     Synth {
         /// Output folder.
@@ -183,6 +245,119 @@ fn fit(dir: &Path, coef: &Path, report_dir: &Path, plots: Option<&Path>) -> crat
     Ok(())
 }
 
+fn stem(p: &Path) -> String {
+    p.file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "input".into())
+}
+
+fn buoyancy(
+    hull: Option<&Path>,
+    output: Option<PathBuf>,
+    report_grid: bool,
+    plots: Option<&Path>,
+    stl_out: Option<&Path>,
+) -> crate::Result<()> {
+    use crate::tables;
+    let h = tables::read_hull(hull)?;
+    let (z, t) = if report_grid {
+        tables::report_axes()
+    } else {
+        tables::default_axes(&h)
+    };
+    let table = hydrosim::table::BuoyancyTable::compute(&h, z, t);
+    let json = output.unwrap_or_else(|| {
+        PathBuf::from("reports/tables").join(format!(
+            "buoyancy-{}{}.json",
+            h.name,
+            if report_grid { "-report-grid" } else { "" }
+        ))
+    });
+    let csv = json.with_extension("csv");
+    tables::write_table(&table, &json, Some(&csv))?;
+    println!(
+        "buoyancy table of {}: depth {} to {} m ({} rows), pitch {} to {} deg ({} columns); {}",
+        h.name,
+        z.start,
+        z.end(),
+        z.n,
+        t.start,
+        t.end(),
+        t.n,
+        table.method
+    );
+    println!("  {}\n  {}", json.display(), csv.display());
+    if let Some(p) = plots {
+        crate::report::buoyancy_plots::heat_maps(
+            &table,
+            &p.join(format!("buoyancy-{}-heatmap.png", h.name)),
+        )?;
+        crate::report::buoyancy_plots::curves(
+            &table,
+            &p.join(format!("buoyancy-{}-curves.png", h.name)),
+        )?;
+        println!("  plots in {}", p.display());
+    }
+    if let Some(s) = stl_out {
+        let mesh = tables::stl::mesh_hull(&h, 256, 32);
+        tables::stl::write_binary(&mesh, s, &format!("hydrofit mesh of hull {}", h.name))?;
+        println!("  mesh: {} ({} facets)", s.display(), mesh.len());
+    }
+    Ok(())
+}
+
+fn crosscheck(
+    hull: Option<&Path>,
+    cad: Option<&Path>,
+    stl: Option<&Path>,
+    output: Option<PathBuf>,
+    tol: (f64, f64),
+) -> crate::Result<()> {
+    use crate::tables::{self, crosscheck};
+    let h = tables::read_hull(hull)?;
+    let (report, input) = match (cad, stl) {
+        (Some(c), _) => (crosscheck::against_cad(&h, c, tol)?, c),
+        (None, Some(s)) => (crosscheck::against_stl(&h, s, tol)?, s),
+        (None, None) => {
+            return Err(crate::Error::invalid(
+                ".",
+                None,
+                "give --cad FILE or --stl FILE",
+            ));
+        }
+    };
+    let out = output.unwrap_or_else(|| {
+        PathBuf::from("reports/crosscheck").join(format!("{}.csv", stem(input)))
+    });
+    crate::io::write_atomic(&out, report.csv().as_bytes())?;
+    crate::report::buoyancy_plots::crosscheck(&report, &out.with_extension("png"))?;
+    println!("{}", report.summary());
+    for p in report.failures() {
+        println!(
+            "  beyond tolerance{}: z0 {} m, pitch {} deg: volume {} vs {}, x_B {} vs {}, z_B {} vs {}",
+            if p.line > 0 { format!(" (line {})", p.line) } else { String::new() },
+            p.z0,
+            p.theta_deg,
+            p.quadrature.volume,
+            p.reference.volume,
+            p.quadrature.xb,
+            p.reference.xb,
+            p.quadrature.zb,
+            p.reference.zb
+        );
+    }
+    println!("errors per pose: {} (and .png)", out.display());
+    let f = report.failures().len();
+    if f > 0 {
+        return Err(crate::Error::new(
+            input,
+            None,
+            crate::ErrorKind::CheckFailed(format!("{f} poses beyond tolerance")),
+        ));
+    }
+    Ok(())
+}
+
 fn execute(cmd: Command) -> crate::Result<()> {
     match cmd {
         Command::Run { batch, reports } => {
@@ -190,6 +365,21 @@ fn execute(cmd: Command) -> crate::Result<()> {
             ingest(&batch, &dir.join("samples.csv"))?;
             let coef = PathBuf::from("coefficients").join(format!("{}.json", batch_name(&batch)));
             fit(&batch, &coef, &dir, Some(&dir.join("plots")))?;
+            // The default buoyancy table, its plots, and the shipped mesh of the default hull.
+            buoyancy(
+                None,
+                Some(reports.join("tables").join("buoyancy-report-cylinder.json")),
+                false,
+                Some(&reports.join("tables")),
+                Some(Path::new("coefficients/hull-report-cylinder.stl")),
+            )?;
+            crosscheck(
+                None,
+                None,
+                Some(Path::new("coefficients/hull-report-cylinder.stl")),
+                Some(reports.join("crosscheck").join("hull-report-cylinder.csv")),
+                (1e-3, 1e-3),
+            )?;
         }
         Command::Fit {
             batch_dir,
@@ -212,6 +402,59 @@ fn execute(cmd: Command) -> crate::Result<()> {
             });
             ingest(&batch_dir, &out)?;
         }
+        Command::Buoyancy {
+            hull,
+            output,
+            report_grid,
+            plots,
+            stl,
+        } => buoyancy(
+            hull.as_deref(),
+            output,
+            report_grid,
+            plots.as_deref(),
+            stl.as_deref(),
+        )?,
+        Command::Crosscheck {
+            hull,
+            cad,
+            stl,
+            output,
+            tol_volume,
+            tol_position,
+        } => crosscheck(
+            hull.as_deref(),
+            cad.as_deref(),
+            stl.as_deref(),
+            output,
+            (tol_volume, tol_position),
+        )?,
+        Command::Equilibrium {
+            hull,
+            mass,
+            cog_x,
+            cog_z,
+            density,
+        } => {
+            let h = crate::tables::read_hull(hull.as_deref())?;
+            let e = hydrosim::hydrostatics::equilibrium(&h, density, mass, [cog_x, cog_z])
+                .map_err(|e| {
+                    crate::Error::invalid(
+                        hull.as_deref().unwrap_or(Path::new("hull")),
+                        None,
+                        e.to_string(),
+                    )
+                })?;
+            println!(
+                "{} of {mass} kg (CoG x {cog_x} m, z {cog_z} m) in water of {density} kg/m^3 floats with CO {:.4} m below the surface, pitch {:.3} deg; displaced volume {:.6} m^3, centre of buoyancy x {:.4} m, z {:.4} m",
+                h.name,
+                e.z0,
+                e.theta.to_degrees(),
+                e.buoyancy.volume,
+                e.buoyancy.xb,
+                e.buoyancy.zb
+            );
+        }
         Command::Synth { out_dir, seed } => {
             let opts = SynthOptions {
                 seed,
@@ -232,6 +475,10 @@ fn execute(cmd: Command) -> crate::Result<()> {
 pub fn run(cli: Cli) -> ExitCode {
     match execute(cli.command) {
         Ok(()) => ExitCode::SUCCESS,
+        Err(e) if matches!(e.kind, crate::ErrorKind::CheckFailed(_)) => {
+            eprintln!("check failed: {e}");
+            ExitCode::from(1)
+        }
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::from(2)

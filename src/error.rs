@@ -39,6 +39,8 @@ pub enum ErrorKind {
     },
     /// A value is out of its allowed set or range.
     Invalid(String),
+    /// A check ran to the end and failed (results were written).
+    CheckFailed(String),
 }
 
 impl Error {
@@ -77,7 +79,9 @@ impl fmt::Display for Error {
             ErrorKind::Io(e) => write!(f, ": {e}"),
             ErrorKind::Empty => write!(f, ": the file is empty, expected data"),
             ErrorKind::Binary => write!(f, ": not a text file (NUL bytes or invalid UTF-8)"),
-            ErrorKind::Format(m) | ErrorKind::Invalid(m) => write!(f, ": {m}"),
+            ErrorKind::Format(m) | ErrorKind::Invalid(m) | ErrorKind::CheckFailed(m) => {
+                write!(f, ": {m}")
+            }
             ErrorKind::NotANumber { found } => write!(f, ": expected a number, found '{found}'"),
             ErrorKind::NotFinite { found } => {
                 write!(f, ": expected a finite number, found '{found}'")

@@ -17,5 +17,6 @@ pub mod fluent;
 pub mod io;
 pub mod report;
 pub mod synth;
+pub mod tables;
 
 pub use error::{Error, ErrorKind, Result};

@@ -57,3 +57,20 @@ proptest! {
         );
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    #[test]
+    fn random_stl_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..600)) {
+        let _ = hydrofit::tables::stl::parse(&bytes, Path::new("x.stl"));
+    }
+
+    #[test]
+    fn a_binary_stl_header_with_any_count_never_panics(n in any::<u32>(), extra in 0usize..200) {
+        let mut b = vec![0u8; 80];
+        b.extend_from_slice(&n.to_le_bytes());
+        b.extend(std::iter::repeat_n(7u8, extra));
+        let _ = hydrofit::tables::stl::parse(&b, Path::new("x.stl"));
+    }
+}

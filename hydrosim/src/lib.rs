@@ -15,9 +15,13 @@
 //!
 //! Modules: [`frame`] (axes, directions, vector helpers), [`analytic`] (the report's textbook
 //! drag model), [`coefficients`] (damping sets keyed by velocity axis, direction and rudder
-//! angle).
+//! angle), [`hull`] (axisymmetric hull profiles), [`hydrostatics`] (displaced volume and
+//! centre of buoyancy by quadrature, equilibrium), [`table`] (the buoyancy lookup table).
 #![warn(missing_docs)]
 
 pub mod analytic;
 pub mod coefficients;
 pub mod frame;
+pub mod hull;
+pub mod hydrostatics;
+pub mod table;

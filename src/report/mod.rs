@@ -1,6 +1,7 @@
 //! PNG plots (plotters, with an embedded DejaVu Sans so no system font library is needed)
 //! and Markdown reports. This stage reads results and computes nothing the numbers depend on.
 
+pub mod buoyancy_plots;
 pub mod fit_plots;
 
 use crate::error::{Error, Result};

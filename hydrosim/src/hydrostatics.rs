@@ -1,0 +1,370 @@
+//! Displaced volume and centre of buoyancy of an axisymmetric hull at a pose, by numeric
+//! quadrature along the hull axis of closed-form circular-segment sections; hydrostatic
+//! equilibrium.
+//!
+//! Pose: depth `z0` of CO below the free surface (m, positive down) and pitch `theta`
+//! (rad, nose up positive), zero roll. A body point `(x, y, z)` is at world depth
+//! `z0 - x sin(theta) + z cos(theta)`, so the section at `x` (a disc of radius `r(x)` in the
+//! body y-z plane) is wet where `z cos(theta) > g(x) = x sin(theta) - z0`: a circular segment
+//! `z > h` with `h = g / cos(theta)`, of area `A = r^2 acos(h/r) - h sqrt(r^2 - h^2)` and
+//! first moment `S_z = 2/3 (r^2 - h^2)^(3/2)`. Then `V = int A dx`,
+//! `x_B V = int x A dx`, `z_B V = int S_z dx` (body frame, `y_B = 0`).
+//!
+//! The interval is split where the waterline enters or leaves a section (`g = +- r cos`),
+//! closed-form for cylinders and cones; on fully wet or dry pieces the integrand is `pi r^2`
+//! or 0, integrated exactly; on a partly wet piece Gauss-Legendre runs after the substitution
+//! `x = a + (b - a) t^2 (3 - 2t)`, which smooths the `(x - a)^(3/2)` behaviour at a crossing.
+//! Nothing divides by `cos(theta)` unless the section is partly wet, which needs
+//! `|g| < r |cos(theta)|`, so theta = +-90 degrees (and anything near it) is exact.
+
+use crate::hull::{Hull, Piece};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+use std::sync::OnceLock;
+
+/// Displaced volume and centre of buoyancy in the body frame.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Buoyancy {
+    /// Displaced volume, m^3.
+    pub volume: f64,
+    /// Centre of buoyancy along body x, m from CO (0 when nothing is wet).
+    pub xb: f64,
+    /// Centre of buoyancy along body z (down), m from CO.
+    pub zb: f64,
+}
+
+const GL_N: usize = 20;
+
+/// Gauss-Legendre nodes and weights on [0, 1] (Newton on the Legendre recurrence).
+fn gauss_legendre() -> &'static [(f64, f64); GL_N] {
+    static NODES: OnceLock<[(f64, f64); GL_N]> = OnceLock::new();
+    NODES.get_or_init(|| {
+        let n = GL_N;
+        let mut out = [(0.0, 0.0); GL_N];
+        for (i, slot) in out.iter_mut().enumerate() {
+            let mut x = (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+            let mut dp = 0.0;
+            for _ in 0..100 {
+                let (mut p0, mut p1) = (1.0, x);
+                for k in 2..=n {
+                    let k = k as f64;
+                    let p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
+                    p0 = p1;
+                    p1 = p2;
+                }
+                dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
+                let dx = p1 / dp;
+                x -= dx;
+                if dx.abs() < 1e-16 {
+                    break;
+                }
+            }
+            let w = 2.0 / ((1.0 - x * x) * dp * dp);
+            *slot = (0.5 * (1.0 - x), 0.5 * w);
+        }
+        out
+    })
+}
+
+/// Moments accumulated over x: `[V, int x A, int S_z]`.
+#[derive(Default, Clone, Copy)]
+struct Acc {
+    v: f64,
+    mx: f64,
+    mz: f64,
+}
+
+struct Pose {
+    s: f64,
+    ca: f64,
+    zsign: f64,
+    z0: f64,
+}
+
+impl Pose {
+    fn g(&self, x: f64) -> f64 {
+        x * self.s - self.z0
+    }
+    /// +1 fully wet, -1 fully dry, 0 partly wet, for a section of radius r at x.
+    fn state(&self, x: f64, r: f64) -> i8 {
+        let g = self.g(x);
+        if g <= -r * self.ca {
+            if g == 0.0 && self.ca == 0.0 {
+                0
+            } else {
+                1
+            }
+        } else if g >= r * self.ca {
+            -1
+        } else {
+            0
+        }
+    }
+}
+
+fn segment(r: f64, h: f64) -> (f64, f64) {
+    if h >= r {
+        return (0.0, 0.0);
+    }
+    if h <= -r {
+        return (PI * r * r, 0.0);
+    }
+    let q = (r * r - h * h).max(0.0);
+    let sq = q.sqrt();
+    let a = r * r * (h / r).clamp(-1.0, 1.0).acos() - h * sq;
+    (a, 2.0 / 3.0 * q * sq)
+}
+
+fn integrate(piece: &Piece, pose: &Pose, a: f64, b: f64, acc: &mut Acc) {
+    let mid = 0.5 * (a + b);
+    let state = pose.state(mid, piece.radius(mid));
+    let gl = gauss_legendre();
+    match state {
+        -1 => {}
+        1 => {
+            // pi r^2 is a polynomial of degree <= 2 in x on every piece kind: Gauss is exact.
+            for &(t, w) in gl.iter() {
+                let x = a + (b - a) * t;
+                let r = piece.radius(x);
+                let da = PI * r * r * w * (b - a);
+                acc.v += da;
+                acc.mx += x * da;
+            }
+        }
+        _ => {
+            if pose.ca == 0.0 {
+                // Vertical and exactly on the waterline: half of each section is wet.
+                for &(t, w) in gl.iter() {
+                    let x = a + (b - a) * t;
+                    let r = piece.radius(x);
+                    let da = 0.5 * PI * r * r * w * (b - a);
+                    acc.v += da;
+                    acc.mx += x * da;
+                }
+                return;
+            }
+            for &(t, w) in gl.iter() {
+                let phi = t * t * (3.0 - 2.0 * t);
+                let dphi = 6.0 * t * (1.0 - t);
+                let x = a + (b - a) * phi;
+                let r = piece.radius(x);
+                let h = pose.g(x) / pose.ca;
+                let (area, sz) = segment(r, h);
+                let dx = w * (b - a) * dphi;
+                acc.v += area * dx;
+                acc.mx += x * area * dx;
+                acc.mz += pose.zsign * sz * dx;
+            }
+        }
+    }
+}
+
+/// x in (x0, x1) where the waterline touches the section's edge: `g(x) = +- r(x) |cos|`.
+fn crossings(piece: &Piece, pose: &Pose, out: &mut Vec<f64>) {
+    let (x0, x1) = piece.span();
+    let inside = |x: f64| x > x0 && x < x1;
+    if piece.is_affine() {
+        // r = alpha + beta x on the piece.
+        let (r0, r1) = (piece.radius(x0), piece.radius(x1));
+        let beta = (r1 - r0) / (x1 - x0);
+        let alpha = r0 - beta * x0;
+        for sg in [1.0, -1.0] {
+            // x s - z0 = sg (alpha + beta x) ca
+            let den = pose.s - sg * beta * pose.ca;
+            if den != 0.0 {
+                let x = (pose.z0 + sg * alpha * pose.ca) / den;
+                if inside(x) {
+                    out.push(x);
+                }
+            }
+        }
+    } else {
+        const N: usize = 48;
+        for sg in [1.0, -1.0] {
+            let f = |x: f64| pose.g(x) - sg * piece.radius(x) * pose.ca;
+            let mut xa = x0;
+            let mut fa = f(xa);
+            for k in 1..=N {
+                let xb = x0 + (x1 - x0) * k as f64 / N as f64;
+                let fb = f(xb);
+                if fa == 0.0 && inside(xa) {
+                    out.push(xa);
+                } else if fa * fb < 0.0 {
+                    let (mut lo, mut hi, mut flo) = (xa, xb, fa);
+                    for _ in 0..80 {
+                        let m = 0.5 * (lo + hi);
+                        let fm = f(m);
+                        if (fm < 0.0) == (flo < 0.0) {
+                            lo = m;
+                            flo = fm;
+                        } else {
+                            hi = m;
+                        }
+                    }
+                    out.push(0.5 * (lo + hi));
+                }
+                xa = xb;
+                fa = fb;
+            }
+        }
+    }
+}
+
+/// Displaced volume and centre of buoyancy of `hull` with CO at depth `z0` (m, down) and
+/// pitch `theta` (rad, nose up), zero roll.
+pub fn submerged(hull: &Hull, z0: f64, theta: f64) -> Buoyancy {
+    let (s, c) = theta.sin_cos();
+    let pose = Pose {
+        s,
+        ca: c.abs(),
+        zsign: if c < 0.0 { -1.0 } else { 1.0 },
+        z0,
+    };
+    let mut acc = Acc::default();
+    let mut cuts = Vec::with_capacity(4);
+    for piece in &hull.pieces {
+        let (x0, x1) = piece.span();
+        cuts.clear();
+        cuts.push(x0);
+        crossings(piece, &pose, &mut cuts);
+        cuts.push(x1);
+        cuts.sort_by(f64::total_cmp);
+        for w in cuts.windows(2) {
+            if w[1] > w[0] {
+                integrate(piece, &pose, w[0], w[1], &mut acc);
+            }
+        }
+    }
+    if acc.v > 0.0 {
+        Buoyancy {
+            volume: acc.v,
+            xb: acc.mx / acc.v,
+            zb: acc.mz / acc.v,
+        }
+    } else {
+        Buoyancy::default()
+    }
+}
+
+/// Total volume of the hull, m^3.
+pub fn total_volume(hull: &Hull) -> f64 {
+    submerged(hull, 2.0 * hull.bounding_radius() + 1.0, 0.0).volume
+}
+
+/// A floating equilibrium: depth of CO and pitch at which buoyancy balances weight and the
+/// centre of buoyancy is vertically in line with the centre of gravity.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Equilibrium {
+    /// Depth of CO below the surface, m.
+    pub z0: f64,
+    /// Pitch, rad (nose up positive).
+    pub theta: f64,
+    /// Displaced volume and centre of buoyancy there.
+    pub buoyancy: Buoyancy,
+}
+
+/// Why no floating equilibrium exists.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum EquilibriumError {
+    /// The weight exceeds the buoyancy of the fully submerged hull: it sinks.
+    #[error(
+        "the hull sinks: {mass} kg needs {needed} m^3 but the hull displaces at most {total} m^3"
+    )]
+    Sinks {
+        /// Mass, kg.
+        mass: f64,
+        /// Volume needed, m^3.
+        needed: f64,
+        /// Total volume, m^3.
+        total: f64,
+    },
+    /// No stable pitch was found in [-90, 90] degrees.
+    #[error("no stable pitch equilibrium between -90 and 90 degrees")]
+    NoStablePitch,
+}
+
+/// The depth at which the hull at pitch `theta` displaces `volume` (bisection, V is
+/// non-decreasing in depth).
+pub fn depth_for_volume(hull: &Hull, theta: f64, volume: f64) -> f64 {
+    let rb = hull.bounding_radius();
+    let (mut lo, mut hi) = (-rb, rb);
+    for _ in 0..100 {
+        let m = 0.5 * (lo + hi);
+        if submerged(hull, m, theta).volume < volume {
+            lo = m;
+        } else {
+            hi = m;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// The stable floating equilibrium of a hull of `mass` (kg) with its centre of gravity at
+/// body `(x_g, z_g)` (m) in water of `density` (kg/m^3). Among several stable pitches, the one
+/// closest to level.
+pub fn equilibrium(
+    hull: &Hull,
+    density: f64,
+    mass: f64,
+    cog: [f64; 2],
+) -> Result<Equilibrium, EquilibriumError> {
+    let needed = mass / density;
+    let total = total_volume(hull);
+    if needed >= total {
+        return Err(EquilibriumError::Sinks {
+            mass,
+            needed,
+            total,
+        });
+    }
+    // Horizontal offset (world x) of CoB from CoG: positive pitches the nose up.
+    let offset = |theta: f64| {
+        let z0 = depth_for_volume(hull, theta, needed);
+        let b = submerged(hull, z0, theta);
+        (b.xb - cog[0]) * theta.cos() + (b.zb - cog[1]) * theta.sin()
+    };
+    let deg = PI / 180.0;
+    let mut best: Option<f64> = None;
+    let mut prev = (-90.0 * deg, offset(-90.0 * deg));
+    for k in -89..=90 {
+        let t = k as f64 * deg;
+        let f = offset(t);
+        // Stable: the offset falls through zero as theta increases.
+        if prev.1 > 0.0 && f <= 0.0 {
+            let (mut lo, mut hi) = (prev.0, t);
+            for _ in 0..60 {
+                let m = 0.5 * (lo + hi);
+                if offset(m) > 0.0 {
+                    lo = m;
+                } else {
+                    hi = m;
+                }
+            }
+            let root = 0.5 * (lo + hi);
+            if best.is_none_or(|b| root.abs() < b.abs()) {
+                best = Some(root);
+            }
+        }
+        prev = (t, f);
+    }
+    let theta = best.ok_or(EquilibriumError::NoStablePitch)?;
+    let z0 = depth_for_volume(hull, theta, needed);
+    Ok(Equilibrium {
+        z0,
+        theta,
+        buoyancy: submerged(hull, z0, theta),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gauss_legendre_integrates_polynomials_exactly() {
+        let s: f64 = gauss_legendre().iter().map(|(t, w)| w * t.powi(19)).sum();
+        assert!((s - 1.0 / 20.0).abs() < 1e-15);
+        let s: f64 = gauss_legendre().iter().map(|(_, w)| w).sum();
+        assert!((s - 1.0).abs() < 1e-15);
+    }
+}

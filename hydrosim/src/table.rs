@@ -1,0 +1,155 @@
+//! The buoyancy lookup table: displaced volume and centre of buoyancy over a grid of depth
+//! `z0` and pitch `theta`, with bilinear interpolation and saturation outside the grid.
+
+use crate::hydrostatics::{submerged, Buoyancy};
+
+use crate::hull::Hull;
+use serde::{Deserialize, Serialize};
+
+/// A uniform grid axis: `start + k * step`, `k = 0..n`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct GridAxis {
+    /// First value.
+    pub start: f64,
+    /// Spacing (> 0).
+    pub step: f64,
+    /// Number of points (>= 2).
+    pub n: usize,
+}
+
+impl GridAxis {
+    /// An axis from `start` to `end` (inclusive, rounded to whole steps).
+    pub fn new(start: f64, end: f64, step: f64) -> Self {
+        let n = ((end - start) / step).round() as usize + 1;
+        GridAxis {
+            start,
+            step,
+            n: n.max(2),
+        }
+    }
+    /// Value at index k.
+    pub fn at(&self, k: usize) -> f64 {
+        self.start + self.step * k as f64
+    }
+    /// Last value.
+    pub fn end(&self) -> f64 {
+        self.at(self.n - 1)
+    }
+    /// Cell index and weight of `v`, clamped to the axis (saturation).
+    fn locate(&self, v: f64) -> (usize, f64) {
+        let u = ((v - self.start) / self.step).clamp(0.0, (self.n - 1) as f64);
+        let k = (u.floor() as usize).min(self.n - 2);
+        (k, u - k as f64)
+    }
+}
+
+/// Buoyancy table, row major over (z0, theta): index `i * theta.n + j`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BuoyancyTable {
+    /// Schema name `hydrofit.buoyancy-table`.
+    pub schema: String,
+    /// Schema version.
+    pub version: u32,
+    /// The hull the table was made for.
+    pub hull: Hull,
+    /// Depth of CO below the surface, m (positive down).
+    pub z0: GridAxis,
+    /// Pitch, degrees (nose up positive).
+    pub theta_deg: GridAxis,
+    /// How the table was filled (symmetry used, quadrature).
+    pub method: String,
+    /// Displaced volume, m^3.
+    pub volume: Vec<f64>,
+    /// Centre of buoyancy along body x, m.
+    pub xb: Vec<f64>,
+    /// Centre of buoyancy along body z, m.
+    pub zb: Vec<f64>,
+}
+
+/// Schema name of the table files.
+pub const TABLE_SCHEMA: &str = "hydrofit.buoyancy-table";
+
+impl BuoyancyTable {
+    /// Fill a table by quadrature. For a fore/aft symmetric hull only theta >= 0 is computed
+    /// and mirrored (V and z_B even in theta, x_B odd), which the `method` says.
+    pub fn compute(hull: &Hull, z0: GridAxis, theta_deg: GridAxis) -> Self {
+        let nt = theta_deg.n;
+        let mut volume = vec![0.0; z0.n * nt];
+        let mut xb = vec![0.0; z0.n * nt];
+        let mut zb = vec![0.0; z0.n * nt];
+        let symmetric = hull.is_fore_aft_symmetric();
+        // Index of the mirror column of j, if the grid holds -theta_j.
+        let mirror = |j: usize| -> Option<usize> {
+            let t = -theta_deg.at(j);
+            let k = ((t - theta_deg.start) / theta_deg.step).round();
+            (k >= 0.0 && (k as usize) < nt && (theta_deg.at(k as usize) - t).abs() < 1e-9)
+                .then_some(k as usize)
+        };
+        let src: Vec<Option<usize>> = (0..nt)
+            .map(|j| {
+                if symmetric && theta_deg.at(j) < 0.0 {
+                    mirror(j)
+                } else {
+                    None
+                }
+            })
+            .collect();
+        let used_symmetry = src.iter().any(Option::is_some);
+        // Computed columns first, then the mirrored ones.
+        for j in (0..nt).filter(|&j| src[j].is_none()) {
+            let t = theta_deg.at(j).to_radians();
+            for i in 0..z0.n {
+                let b = submerged(hull, z0.at(i), t);
+                let idx = i * nt + j;
+                volume[idx] = b.volume;
+                xb[idx] = b.xb;
+                zb[idx] = b.zb;
+            }
+        }
+        for (j, m) in src.iter().enumerate() {
+            let Some(m) = *m else { continue };
+            for i in 0..z0.n {
+                let (idx, s) = (i * nt + j, i * nt + m);
+                volume[idx] = volume[s];
+                xb[idx] = -xb[s];
+                zb[idx] = zb[s];
+            }
+        }
+        let method = if used_symmetry {
+            "quadrature of circular-segment sections (hydrosim::hydrostatics); fore/aft symmetric hull: theta < 0 mirrored from theta > 0 (V, z_B even, x_B odd)"
+        } else {
+            "quadrature of circular-segment sections (hydrosim::hydrostatics) at every pose"
+        };
+        BuoyancyTable {
+            schema: TABLE_SCHEMA.into(),
+            version: 1,
+            hull: hull.clone(),
+            z0,
+            theta_deg,
+            method: method.into(),
+            volume,
+            xb,
+            zb,
+        }
+    }
+
+    /// Bilinear interpolation at depth `z0` (m) and pitch `theta` (rad); outside the grid the
+    /// values saturate at its edge (fully submerged or emerged when the grid spans them).
+    pub fn lookup(&self, z0: f64, theta: f64) -> Buoyancy {
+        let (i, u) = self.z0.locate(z0);
+        let (j, w) = self.theta_deg.locate(theta.to_degrees());
+        let nt = self.theta_deg.n;
+        let bl = |v: &[f64]| {
+            let a = v[i * nt + j];
+            let b = v[i * nt + j + 1];
+            let c = v[(i + 1) * nt + j];
+            let d = v[(i + 1) * nt + j + 1];
+            (1.0 - u) * ((1.0 - w) * a + w * b) + u * ((1.0 - w) * c + w * d)
+        };
+        Buoyancy {
+            volume: bl(&self.volume),
+            xb: bl(&self.xb),
+            zb: bl(&self.zb),
+        }
+    }
+}

@@ -1,0 +1,222 @@
+//! Hydrostatics against closed forms and the report's float.
+
+use hydrosim::hull::{Hull, Piece};
+use hydrosim::hydrostatics::{equilibrium, submerged, total_volume};
+use hydrosim::table::{BuoyancyTable, GridAxis};
+use std::f64::consts::PI;
+
+const L: f64 = 1.2;
+const R: f64 = 0.06875;
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs().max(1e-300)
+}
+
+#[test]
+fn level_hull_matches_circular_segment_times_length() {
+    let h = Hull::default();
+    for z0 in [-0.06, -0.03, 0.0, 0.01, 0.057, 0.068] {
+        // Wet part below the waterline: body z > -z0.
+        let hh = -z0;
+        let area = R * R * (hh / R).acos() - hh * (R * R - hh * hh).sqrt();
+        let sz = 2.0 / 3.0 * (R * R - hh * hh).powf(1.5);
+        for theta in [0.0, 1e-10, -1e-10] {
+            let b = submerged(&h, z0, theta);
+            assert!(
+                rel(b.volume, area * L) < 1e-12,
+                "z0 {z0} theta {theta}: {} vs {}",
+                b.volume,
+                area * L
+            );
+            assert!(rel(b.zb, sz / area) < 1e-12);
+            // A small tilt moves the centre by dA/dh theta L^2 / (12 A), dA/dh = -2 sqrt(r^2 - h^2).
+            let expect = -2.0 * (R * R - hh * hh).sqrt() * theta * L * L / (12.0 * area);
+            assert!(
+                (b.xb - expect).abs() < 1e-12 + 1e-6 * expect.abs(),
+                "{} vs {expect}",
+                b.xb
+            );
+        }
+    }
+}
+
+#[test]
+fn vertical_hull_matches_disc_times_submerged_length() {
+    let h = Hull::default();
+    for z0 in [-0.5, -0.2, 0.0, 0.3, 0.59] {
+        for theta in [
+            90f64.to_radians(),
+            (-90f64).to_radians(),
+            90f64.to_radians() - 1e-10,
+        ] {
+            // Nose up (theta = +90): wet for x < z0 (depth z0 - x > 0).
+            let wet_len = (z0 + 0.5 * L).clamp(0.0, L);
+            let b = submerged(&h, z0, theta);
+            assert!(
+                rel(b.volume, PI * R * R * wet_len) < 1e-12,
+                "z0 {z0}: {}",
+                b.volume
+            );
+            let xc = if theta > 0.0 {
+                -0.5 * L + 0.5 * wet_len
+            } else {
+                0.5 * L - 0.5 * wet_len
+            };
+            assert!((b.xb - xc).abs() < 1e-12, "{} vs {xc}", b.xb);
+            assert!(b.zb.abs() < 1e-9);
+        }
+    }
+}
+
+#[test]
+fn fully_submerged_and_emerged_saturate() {
+    let h = Hull::default();
+    let v = PI * R * R * L;
+    for theta in [-1.2, -0.3, 0.0, 0.4, 1.5] {
+        let b = submerged(&h, 0.7, theta);
+        assert!(rel(b.volume, v) < 1e-12 && b.xb.abs() < 1e-12 && b.zb.abs() < 1e-12);
+        assert_eq!(submerged(&h, -0.7, theta).volume, 0.0);
+    }
+    assert!(rel(total_volume(&h), v) < 1e-12);
+}
+
+#[test]
+fn an_inclined_cylinder_matches_an_independent_brute_force_integration() {
+    // Midpoint rule over a fine grid of the cross-section and length: independent of the
+    // segment formulas and the breakpoints.
+    let h = Hull::default();
+    for &(z0, deg) in &[(0.02, 3.0), (0.0, 30.0), (0.1, 60.0), (-0.05, 8.0)] {
+        let th = f64::to_radians(deg);
+        let b = submerged(&h, z0, th);
+        let (nx, ny) = (1200, 300);
+        let (mut v, mut mx, mut mz) = (0.0, 0.0, 0.0);
+        let dx = L / nx as f64;
+        let dy = 2.0 * R / ny as f64;
+        for i in 0..nx {
+            let x = -0.5 * L + (i as f64 + 0.5) * dx;
+            for j in 0..ny {
+                let y = -R + (j as f64 + 0.5) * dy;
+                for k in 0..ny {
+                    let z = -R + (k as f64 + 0.5) * dy;
+                    if y * y + z * z <= R * R && z0 - x * th.sin() + z * th.cos() > 0.0 {
+                        let dv = dx * dy * dy;
+                        v += dv;
+                        mx += x * dv;
+                        mz += z * dv;
+                    }
+                }
+            }
+        }
+        assert!(rel(b.volume, v) < 3e-3, "{z0} {deg}: {} vs {v}", b.volume);
+        assert!((b.xb - mx / v).abs() < 2e-3);
+        assert!((b.zb - mz / v).abs() < 1e-3);
+    }
+}
+
+#[test]
+fn volume_and_centre_are_continuous_in_theta_and_depth() {
+    let h = Hull::default();
+    for z0 in [-0.3, -0.02, 0.0, 0.03, 0.3] {
+        let mut prev = submerged(&h, z0, -PI / 2.0);
+        for k in 1..=18000 {
+            let th = -PI / 2.0 + PI * k as f64 / 18000.0;
+            let b = submerged(&h, z0, th);
+            assert!((b.volume - prev.volume).abs() < 2e-5, "z0 {z0} theta {th}");
+            if b.volume > 1e-6 && prev.volume > 1e-6 {
+                assert!(
+                    (b.xb - prev.xb).abs() < 2e-3 && (b.zb - prev.zb).abs() < 2e-3,
+                    "z0 {z0} theta {th}"
+                );
+            }
+            prev = b;
+        }
+    }
+    let th = 0.4;
+    let mut prev = submerged(&h, -0.7, th);
+    for k in 1..=14000 {
+        let z0 = -0.7 + 1.4 * k as f64 / 14000.0;
+        let b = submerged(&h, z0, th);
+        assert!(b.volume >= prev.volume && b.volume - prev.volume < 1e-4);
+        prev = b;
+    }
+}
+
+#[test]
+fn domes_and_cones_match_their_closed_form_volumes() {
+    // Hemisphere nose + cylinder + cone tail: total volume in closed form.
+    let h = Hull {
+        name: "domed".into(),
+        pieces: vec![
+            Piece::Cone {
+                x0: -0.6,
+                x1: -0.5,
+                r0: 0.03,
+                r1: R,
+            },
+            Piece::Cylinder {
+                x0: -0.5,
+                x1: 0.5,
+                r: R,
+            },
+            Piece::Dome {
+                x0: 0.5,
+                x1: 0.5 + R,
+                r: R,
+                fore: true,
+            },
+        ],
+    };
+    h.validate().unwrap();
+    let cone = PI * 0.1 / 3.0 * (0.03f64.powi(2) + 0.03 * R + R * R);
+    let v = cone + PI * R * R * 1.0 + 2.0 / 3.0 * PI * R.powi(3);
+    assert!(
+        rel(total_volume(&h), v) < 1e-12,
+        "{} vs {v}",
+        total_volume(&h)
+    );
+    // Vertical nose down (depth of body x is z0 + x) with CO 0.5 m above the surface:
+    // exactly the hemisphere is under water.
+    let b = submerged(&h, -0.5, -PI / 2.0);
+    assert!(
+        rel(b.volume, 2.0 / 3.0 * PI * R.powi(3)) < 1e-9,
+        "{}",
+        b.volume
+    );
+    // Its centroid is 3/8 R from the base.
+    assert!((b.xb - (0.5 + 3.0 / 8.0 * R)).abs() < 1e-9, "{}", b.xb);
+}
+
+#[test]
+fn the_reports_robot_floats_level_at_57_mm() {
+    // 17.5 kg in seawater, CoG below the axis: level, CO 0.057 m below the surface
+    // (the report's figures 42 and 43).
+    let h = Hull::default();
+    let e = equilibrium(&h, 1025.0, 17.5, [0.0, 0.02]).unwrap();
+    assert!(e.theta.abs() < 1e-6, "theta {}", e.theta);
+    assert!((e.z0 - 0.057).abs() < 1e-3, "z0 {}", e.z0);
+    assert!(rel(e.buoyancy.volume * 1025.0, 17.5) < 1e-9);
+}
+
+#[test]
+fn the_table_interpolates_and_uses_symmetry_correctly() {
+    let h = Hull::default();
+    let t = BuoyancyTable::compute(
+        &h,
+        GridAxis::new(-0.1, 0.1, 0.001),
+        GridAxis::new(-90.0, 90.0, 1.0),
+    );
+    assert!(t.method.contains("mirrored"));
+    for (z0, deg) in [(0.05, -30.0), (-0.02, 45.0), (0.0, -89.0)] {
+        let direct = submerged(&h, z0, f64::to_radians(deg));
+        let look = t.lookup(z0, f64::to_radians(deg));
+        assert!(rel(look.volume, direct.volume) < 1e-12);
+        assert!((look.xb - direct.xb).abs() < 1e-12);
+    }
+    // Between grid points: bilinear, close to the direct value.
+    let (z0, th) = (0.0305, f64::to_radians(12.5));
+    let d = submerged(&h, z0, th);
+    let l = t.lookup(z0, th);
+    assert!(rel(l.volume, d.volume) < 1e-3);
+    // Saturation outside the grid.
+    assert_eq!(t.lookup(5.0, 0.0), t.lookup(0.1, 0.0));
+}

@@ -1,0 +1,201 @@
+//! Buoyancy tables, STL meshes and the cross-checks.
+
+use crate::{root, write};
+use hydrofit::tables::{self, crosscheck, stl};
+use hydrosim::hull::Hull;
+use hydrosim::hydrostatics::submerged;
+use std::f64::consts::PI;
+use std::process::Command;
+
+const L: f64 = 1.2;
+const R: f64 = 0.06875;
+
+#[test]
+fn a_closed_mesh_fully_submerged_has_the_prism_volume_exactly() {
+    // The mesh is the inscribed 256-gon prism: V = N/2 r^2 sin(2 pi / N) L.
+    let n = 256;
+    let mesh = stl::mesh_hull(&Hull::default(), n, 1);
+    assert_eq!(mesh.len(), 4 * n);
+    let prism = 0.5 * n as f64 * R * R * (2.0 * PI / n as f64).sin() * L;
+    for th in [0.0, 0.3, -1.0, PI / 2.0] {
+        let b = stl::mesh_submerged(&mesh, 1.0, th);
+        assert!(
+            (b.volume - prism).abs() < 1e-12 * prism,
+            "{} vs {prism}",
+            b.volume
+        );
+        assert!(b.xb.abs() < 1e-12 && b.zb.abs() < 1e-12);
+    }
+    assert_eq!(stl::mesh_submerged(&mesh, -1.0, 0.2).volume, 0.0);
+}
+
+#[test]
+fn mesh_and_quadrature_agree_to_the_faceting_error_and_converge_at_second_order() {
+    let h = Hull::default();
+    let total = PI * R * R * L;
+    let worst = |n: usize| {
+        let mesh = stl::mesh_hull(&h, n, 1);
+        let mut w: f64 = 0.0;
+        for i in 0..13 {
+            let z0 = -0.6 + 0.1 * i as f64;
+            for k in -6..=6 {
+                let th = f64::to_radians(15.0 * k as f64 + 0.5);
+                let (m, q) = (stl::mesh_submerged(&mesh, z0, th), submerged(&h, z0, th));
+                w = w.max((m.volume - q.volume).abs() / total);
+            }
+        }
+        w
+    };
+    let (e256, e1024) = (worst(256), worst(1024));
+    // The inscribed polygon loses 1 - sin(a)/a ~ a^2/6 of the area, a = 2 pi / N.
+    let bound = (2.0 * PI / 256.0f64).powi(2) / 6.0;
+    assert!(e256 <= 1.05 * bound, "{e256} vs {bound}");
+    let ratio = e256 / e1024;
+    assert!((ratio - 16.0).abs() < 1.0, "error ratio {ratio}");
+}
+
+#[test]
+fn binary_stl_round_trips_and_ascii_stl_parses() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = stl::mesh_hull(&Hull::default(), 64, 1);
+    let p = dir.path().join("hull.stl");
+    stl::write_binary(&mesh, &p, "test").unwrap();
+    let back = stl::read(&p).unwrap();
+    assert_eq!(back.len(), mesh.len());
+    for (a, b) in back.iter().zip(&mesh) {
+        for v in 0..3 {
+            for c in 0..3 {
+                assert_eq!(a[v][c], b[v][c] as f32 as f64);
+            }
+        }
+    }
+    // A unit right tetrahedron, outward normals, fully submerged: V = 1/6, centroid (1/4 ...).
+    let ascii = "solid t\n facet normal 0 0 -1\n  outer loop\n   vertex 0 0 0\n   vertex 0 1 0\n   vertex 1 0 0\n  endloop\n endfacet\n\
+        facet normal 0 -1 0\n outer loop\n vertex 0 0 0\n vertex 1 0 0\n vertex 0 0 1\n endloop\n endfacet\n\
+        facet normal -1 0 0\n outer loop\n vertex 0 0 0\n vertex 0 0 1\n vertex 0 1 0\n endloop\n endfacet\n\
+        facet normal 1 1 1\n outer loop\n vertex 1 0 0\n vertex 0 1 0\n vertex 0 0 1\n endloop\n endfacet\nendsolid t\n";
+    let p = write(dir.path(), "t.stl", ascii);
+    let t = stl::read(&p).unwrap();
+    let b = stl::mesh_submerged(&t, 5.0, 0.0);
+    assert!((b.volume - 1.0 / 6.0).abs() < 1e-14, "{}", b.volume);
+    assert!((b.xb - 0.25).abs() < 1e-14 && (b.zb - 0.25).abs() < 1e-14);
+    // CO 0.5 m above the surface, level: wet where body z > 0.5, the corner tetrahedron of
+    // edge 1/2 at (0, 0, 1): V = (1/2)^3 / 6, centroid (1/8, 1/8, 5/8).
+    let b = stl::mesh_submerged(&t, -0.5, 0.0);
+    assert!((b.volume - 0.125 / 6.0).abs() < 1e-14, "{}", b.volume);
+    assert!(
+        (b.xb - 0.125).abs() < 1e-14 && (b.zb - 0.625).abs() < 1e-14,
+        "{b:?}"
+    );
+}
+
+#[test]
+fn stl_errors_name_the_problem() {
+    let dir = tempfile::tempdir().unwrap();
+    let e = stl::read(&write(dir.path(), "e.stl", "")).unwrap_err();
+    assert_eq!(e.kind, hydrofit::ErrorKind::Empty);
+    let e = stl::read(&write(dir.path(), "g.stl", "hello\n"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("expected an ASCII STL keyword"), "{e}");
+    let e = stl::read(&write(
+        dir.path(),
+        "v.stl",
+        "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0\n",
+    ))
+    .unwrap_err();
+    assert_eq!(e.line, Some(4));
+    let e = stl::read(&write(
+        dir.path(),
+        "n.stl",
+        "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 1\nvertex 1 0 0\nendloop\n",
+    ))
+    .unwrap_err();
+    assert!(e.to_string().contains("expected 3 vertices"), "{e}");
+}
+
+#[test]
+fn cad_crosscheck_passes_on_closed_forms_and_fails_with_exit_1_on_a_wrong_value() {
+    let fixture = root().join("tests/fixtures/cad-closed-form.csv");
+    let r = crosscheck::against_cad(&Hull::default(), &fixture, (1e-12, 1e-12)).unwrap();
+    assert_eq!(r.poses.len(), 11);
+    assert!(r.failures().is_empty(), "{}", r.summary());
+    let dir = tempfile::tempdir().unwrap();
+    let bad = std::fs::read_to_string(&fixture)
+        .unwrap()
+        .replace("0.01708273622334551", "0.0172");
+    let p = write(dir.path(), "bad.csv", &bad);
+    let out = dir.path().join("out.csv");
+    let o = Command::new(env!("CARGO_BIN_EXE_hydrofit"))
+        .arg("crosscheck")
+        .arg("--cad")
+        .arg(&p)
+        .arg("-o")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        stdout.contains("1 poses beyond tolerance") && stdout.contains("(line 8)"),
+        "{stdout}"
+    );
+    assert!(out.exists() && out.with_extension("png").exists());
+    let bad = write(
+        dir.path(),
+        "bad2.csv",
+        "z0_m,theta_deg,volume_m3,xb_m\n0,0,1,0\n",
+    );
+    let e = crosscheck::against_cad(&Hull::default(), &bad, (1e-3, 1e-3))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("expected the columns"), "{e}");
+}
+
+#[test]
+fn the_shipped_mesh_is_what_the_tool_writes_and_passes_the_crosscheck() {
+    let shipped = root().join("coefficients/hull-report-cylinder.stl");
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("m.stl");
+    stl::write_binary(
+        &stl::mesh_hull(&Hull::default(), 256, 32),
+        &p,
+        "hydrofit mesh of hull report-cylinder",
+    )
+    .unwrap();
+    assert_eq!(std::fs::read(&p).unwrap(), std::fs::read(&shipped).unwrap());
+    let r = crosscheck::against_stl(&Hull::default(), &shipped, (2e-4, 1e-4)).unwrap();
+    assert!(r.failures().is_empty(), "{}", r.summary());
+}
+
+#[test]
+fn tables_round_trip_through_files_and_the_report_grid_has_its_size() {
+    let h = Hull::default();
+    let (z, t) = tables::report_axes();
+    assert_eq!((z.n, t.n), (6001, 91));
+    let (z, t) = tables::default_axes(&h);
+    assert_eq!((z.start, z.end(), z.n, t.n), (-0.604, 0.604, 1209, 181));
+    let small = hydrosim::table::BuoyancyTable::compute(
+        &h,
+        hydrosim::table::GridAxis::new(-0.1, 0.1, 0.01),
+        t,
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let (j, c) = (dir.path().join("t.json"), dir.path().join("t.csv"));
+    tables::write_table(&small, &j, Some(&c)).unwrap();
+    assert_eq!(tables::read_table(&j).unwrap(), small);
+    let csv = std::fs::read_to_string(&c).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 21 * 181);
+    assert!(csv.starts_with("z0_m,theta_deg,volume_m3,xb_m,zb_m\n-0.1,-90,"));
+    let hull_toml =
+        "name = \"bad\"\n[[piece]]\nkind = \"cylinder\"\nx0 = 0.5\nx1 = 0.1\nr = 0.05\n";
+    let e = tables::read_hull(Some(&write(dir.path(), "h.toml", hull_toml)))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("expected x0 < x1"), "{e}");
+}
