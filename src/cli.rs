@@ -116,6 +116,14 @@ pub enum Command {
         #[arg(long, default_value_t = 1025.0)]
         density: f64,
     },
+    /// Run a scenario with hydrosim: trajectory CSV and plots.
+    Simulate {
+        /// Scenario TOML (see hydrosim/scenarios/).
+        scenario: PathBuf,
+        /// Output CSV (default: reports/sim/<name>.csv; the PNG goes beside it).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
     /// Write a synthetic batch in real Fluent formats from the documented ground truth.
     Synth {
         /// Output folder.
@@ -358,6 +366,37 @@ fn crosscheck(
     Ok(())
 }
 
+fn simulate(scenario: &Path, output: Option<PathBuf>) -> crate::Result<()> {
+    let (s, m) = crate::simulate::load(scenario)?;
+    let t0 = std::time::Instant::now();
+    let tr = crate::simulate::run(scenario, &s, &m)?;
+    let wall = t0.elapsed().as_secs_f64();
+    let out =
+        output.unwrap_or_else(|| PathBuf::from("reports/sim").join(format!("{}.csv", s.name)));
+    crate::io::write_atomic(&out, crate::simulate::csv(&tr).as_bytes())?;
+    let png = out.with_extension("png");
+    crate::report::sim_plots::figure(&tr, &format!("{}: {}", s.name, s.description), &png)?;
+    let last = tr
+        .rows
+        .last()
+        .map(|r| (r.state[2], r.euler[1].to_degrees()))
+        .unwrap_or_default();
+    let deepest = tr.rows.iter().map(|r| r.state[2]).fold(f64::MIN, f64::max);
+    println!(
+        "{}: {} s simulated in {:.2} s ({} steps); deepest {:.3} m; end depth {:.4} m, pitch {:.2} deg\n  {}\n  {}",
+        s.name,
+        s.duration_s,
+        wall,
+        tr.steps,
+        deepest,
+        last.0,
+        last.1,
+        out.display(),
+        png.display()
+    );
+    Ok(())
+}
+
 fn execute(cmd: Command) -> crate::Result<()> {
     match cmd {
         Command::Run { batch, reports } => {
@@ -380,6 +419,21 @@ fn execute(cmd: Command) -> crate::Result<()> {
                 Some(reports.join("crosscheck").join("hull-report-cylinder.csv")),
                 (1e-3, 1e-3),
             )?;
+            // The report's validation cases.
+            let mut files: Vec<PathBuf> = std::fs::read_dir("hydrosim/scenarios")
+                .map_err(|e| crate::Error::io("hydrosim/scenarios", e))?
+                .flatten()
+                .map(|e| e.path())
+                .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+                .collect();
+            files.sort();
+            for f in files {
+                let name = f
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_default();
+                simulate(&f, Some(reports.join("sim").join(format!("{name}.csv"))))?;
+            }
         }
         Command::Fit {
             batch_dir,
@@ -455,6 +509,7 @@ fn execute(cmd: Command) -> crate::Result<()> {
                 e.buoyancy.zb
             );
         }
+        Command::Simulate { scenario, output } => simulate(&scenario, output)?,
         Command::Synth { out_dir, seed } => {
             let opts = SynthOptions {
                 seed,

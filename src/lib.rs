@@ -16,6 +16,7 @@ pub mod fit;
 pub mod fluent;
 pub mod io;
 pub mod report;
+pub mod simulate;
 pub mod synth;
 pub mod tables;
 

@@ -93,3 +93,39 @@ fn walk(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
     }
     out
 }
+
+#[test]
+fn simulate_writes_the_trajectory_and_plot_and_reports_bad_scenarios() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("float.csv");
+    let o = hydrofit()
+        .arg("simulate")
+        .arg(root().join("hydrosim/scenarios/float-level.toml"))
+        .arg("-o")
+        .arg(&csv)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    assert_eq!(&header[..4], &["t_s", "x_m", "y_m", "z_m"]);
+    assert!(
+        header.contains(&"pitch_deg")
+            && header.contains(&"damping_N")
+            && header.contains(&"buoyancy_n")
+    );
+    assert_eq!(text.lines().count(), 1 + 3001);
+    for line in text.lines().skip(1).take(5) {
+        assert_eq!(line.split(',').count(), header.len());
+    }
+    assert!(csv.with_extension("png").exists());
+    let bad = write(
+        dir.path(),
+        "bad.toml",
+        "name = \"x\"\nduration_s = 10\n\n[[event]]\nt_s = 1\naction = \"jump\"\n",
+    );
+    let o = hydrofit().arg("simulate").arg(&bad).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("bad.toml:6:") && err.contains("jump"), "{err}");
+}

@@ -16,12 +16,22 @@
 //! Modules: [`frame`] (axes, directions, vector helpers), [`analytic`] (the report's textbook
 //! drag model), [`coefficients`] (damping sets keyed by velocity axis, direction and rudder
 //! angle), [`hull`] (axisymmetric hull profiles), [`hydrostatics`] (displaced volume and
-//! centre of buoyancy by quadrature, equilibrium), [`table`] (the buoyancy lookup table).
+//! centre of buoyancy by quadrature, equilibrium), [`table`] (the buoyancy lookup table),
+//! [`dynamics`] (M_RB, C_RB, C_A, kinematics), [`robot`] (parameters and actuators),
+//! [`integrate`] (RK4, Dormand-Prince 5(4)), [`scenario`] (scenario files) and [`sim`]
+//! (running a scenario).
 #![warn(missing_docs)]
+// Index loops mirror the matrix algebra of the model; iterator chains would hide it.
+#![allow(clippy::needless_range_loop)]
 
 pub mod analytic;
 pub mod coefficients;
+pub mod dynamics;
 pub mod frame;
 pub mod hull;
 pub mod hydrostatics;
+pub mod integrate;
+pub mod robot;
+pub mod scenario;
+pub mod sim;
 pub mod table;

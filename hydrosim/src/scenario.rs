@@ -1,0 +1,243 @@
+//! Scenario files (TOML): robot parameters (the report's values as defaults), the models to
+//! use, the initial state, a sequence of timed events, the duration and the output rate.
+//!
+//! ```toml
+//! name = "dive"
+//! duration_s = 400.0
+//! damping = "cfd"                  # or "analytic" (the report's textbook model)
+//! coefficients = "../../coefficients/example.json"   # relative to this file
+//! restoring = "table"              # or "quadrature" (every step), or "none"
+//! integrator = "rk4"               # or "dp45"
+//! [initial]
+//! position_m = [0.0, 0.0, 0.057]   # NED position of CO, z down
+//! euler_deg = [0.0, 0.0, 0.0]      # roll, pitch (nose up +), yaw
+//! [[event]]
+//! t_s = 0.0
+//! action = "actuator_out"          # actuator_in, water_in, water_out, hold, rudder, thrust
+//! ```
+
+use crate::analytic::DragModel;
+use crate::robot::Robot;
+use serde::{Deserialize, Serialize};
+
+/// Which damping model the simulation uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum DampingChoice {
+    /// The fitted CFD sets of a coefficient file (with its rotational damping and added mass).
+    #[default]
+    Cfd,
+    /// The report's textbook drag model with strip-theory rotational damping and added mass.
+    Analytic,
+}
+
+/// How buoyancy and its centre are found each step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum RestoringChoice {
+    /// Bilinear lookup in a buoyancy table made at start-up (1 mm x 1 degree, as the report).
+    #[default]
+    Table,
+    /// Direct quadrature at every evaluation.
+    Quadrature,
+    /// No gravity and no buoyancy (for tests of the other terms).
+    None,
+}
+
+/// The integrator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum IntegratorChoice {
+    /// Fixed-step classic Runge-Kutta 4.
+    #[default]
+    Rk4,
+    /// Adaptive Dormand-Prince 5(4).
+    Dp45,
+}
+
+/// What an event does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Action {
+    /// Move the battery forward to its extended end (nose down).
+    ActuatorOut,
+    /// Move the battery back to its retracted end.
+    ActuatorIn,
+    /// Pump water in until the tank is full.
+    WaterIn,
+    /// Pump water out until the tank is empty.
+    WaterOut,
+    /// Stop the pump and the actuator where they are.
+    Hold,
+    /// Command the rudder angle `value` (degrees), reached at the rate limit.
+    Rudder,
+    /// Set the thrust to `value` (N; the robot's default thrust when absent).
+    Thrust,
+}
+
+/// A timed event.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Event {
+    /// Time, s.
+    pub t_s: f64,
+    /// What happens.
+    pub action: Action,
+    /// Degrees for `rudder`, N for `thrust`.
+    pub value: Option<f64>,
+}
+
+/// The initial state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Initial {
+    /// NED position of CO, m (z = depth).
+    pub position_m: [f64; 3],
+    /// Roll, pitch, yaw, degrees.
+    pub euler_deg: [f64; 3],
+    /// Body velocity `[u v w p q r]`, m/s and rad/s.
+    pub velocity: [f64; 6],
+    /// Ballast water, litres.
+    pub ballast_l: f64,
+    /// Battery position as a fraction of its travel (0 retracted, 1 extended).
+    pub battery: f64,
+    /// Rudder angle, degrees.
+    pub rudder_deg: f64,
+    /// Thrust, N.
+    pub thrust_n: f64,
+}
+
+impl Default for Initial {
+    fn default() -> Self {
+        Initial {
+            position_m: [0.0, 0.0, 1.0],
+            euler_deg: [0.0; 3],
+            velocity: [0.0; 6],
+            ballast_l: 0.0,
+            battery: 0.0,
+            rudder_deg: 0.0,
+            thrust_n: 0.0,
+        }
+    }
+}
+
+/// A scenario.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Scenario {
+    /// Name (used in output file names).
+    pub name: String,
+    /// What the scenario reproduces, in words.
+    pub description: String,
+    /// Duration, s.
+    pub duration_s: f64,
+    /// Output rows per second.
+    pub output_rate_hz: f64,
+    /// Integrator.
+    pub integrator: IntegratorChoice,
+    /// RK4 step, s (the report: stable only below 0.01 s in Simulink).
+    pub step_s: f64,
+    /// Dormand-Prince relative and absolute tolerance.
+    pub tolerance: [f64; 2],
+    /// Largest Dormand-Prince step, s.
+    pub max_step_s: f64,
+    /// Damping model.
+    pub damping: DampingChoice,
+    /// Coefficient file for `damping = "cfd"`, relative to the scenario file.
+    pub coefficients: Option<String>,
+    /// Parameters of the analytic model (`damping = "analytic"`). Its linear damping is
+    /// [-1.5, -4, -4] N s/m by default: the report needed non-zero linear damping for the
+    /// float to settle and gives no values.
+    pub analytic: DragModel,
+    /// Restoring model.
+    pub restoring: RestoringChoice,
+    /// The robot.
+    pub robot: Robot,
+    /// Initial state.
+    pub initial: Initial,
+    /// Events, in any order (sorted by time when run).
+    #[serde(rename = "event")]
+    pub events: Vec<Event>,
+}
+
+impl Default for Scenario {
+    fn default() -> Self {
+        Scenario {
+            name: "scenario".into(),
+            description: String::new(),
+            duration_s: 60.0,
+            output_rate_hz: 10.0,
+            integrator: IntegratorChoice::Rk4,
+            step_s: 0.005,
+            tolerance: [1e-7, 1e-9],
+            max_step_s: 0.05,
+            damping: DampingChoice::Cfd,
+            coefficients: None,
+            analytic: DragModel {
+                linear: [-1.5, -4.0, -4.0],
+                ..DragModel::default()
+            },
+            restoring: RestoringChoice::Table,
+            robot: Robot::default(),
+            initial: Initial::default(),
+            events: Vec::new(),
+        }
+    }
+}
+
+impl Scenario {
+    /// Parse a scenario TOML.
+    pub fn from_toml(text: &str) -> Result<Self, String> {
+        let s: Scenario = toml::from_str(text).map_err(|e| {
+            let line = e
+                .span()
+                .map(|sp| text[..sp.start.min(text.len())].matches('\n').count() + 1);
+            match line {
+                Some(l) => format!("line {l}: {}", e.message()),
+                None => e.message().to_string(),
+            }
+        })?;
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// Check ranges.
+    pub fn validate(&self) -> Result<(), String> {
+        if !(self.duration_s > 0.0
+            && self.output_rate_hz > 0.0
+            && self.step_s > 0.0
+            && self.max_step_s > 0.0)
+        {
+            return Err(
+                "duration_s, output_rate_hz, step_s and max_step_s must be positive".into(),
+            );
+        }
+        for e in &self.events {
+            if !(e.t_s >= 0.0 && e.t_s <= self.duration_s) {
+                return Err(format!(
+                    "event at t_s = {} is outside the duration 0..{}",
+                    e.t_s, self.duration_s
+                ));
+            }
+            if e.action == Action::Rudder {
+                match e.value {
+                    Some(v) if v.abs() <= self.robot.rudder_limit_deg => {}
+                    _ => {
+                        return Err(format!(
+                            "rudder event at {} s needs a value within +-{} degrees",
+                            e.t_s, self.robot.rudder_limit_deg
+                        ))
+                    }
+                }
+            }
+        }
+        if !(0.0..=1.0).contains(&self.initial.battery) {
+            return Err("initial.battery must be between 0 (retracted) and 1 (extended)".into());
+        }
+        if self.initial.ballast_l < 0.0 || self.initial.ballast_l > self.robot.ballast_capacity_l {
+            return Err("initial.ballast_l must be between 0 and the tank capacity".into());
+        }
+        self.robot.hull.validate().map_err(|e| e.0)?;
+        Ok(())
+    }
+}

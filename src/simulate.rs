@@ -1,0 +1,85 @@
+//! The simulation stage: load a scenario (and the coefficient file it names), run it with
+//! [`hydrosim::sim`], and write the trajectory CSV.
+
+use crate::error::{Error, Result};
+use hydrosim::coefficients::CoefficientFile;
+use hydrosim::frame::FORCE_NAMES;
+use hydrosim::scenario::{DampingChoice, Scenario};
+use hydrosim::sim::{self, Model, Trajectory};
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// Read a scenario file and build its model (the coefficient path is relative to the file).
+pub fn load(path: &Path) -> Result<(Scenario, Model)> {
+    let text = crate::error::read_text(path)?;
+    let s = Scenario::from_toml(&text).map_err(|e| {
+        let line = e
+            .strip_prefix("line ")
+            .and_then(|r| r.split(':').next())
+            .and_then(|n| n.parse().ok());
+        Error::format(path, line, e)
+    })?;
+    let coef = match (&s.damping, &s.coefficients) {
+        (DampingChoice::Cfd, Some(c)) => {
+            let p = path.parent().unwrap_or(Path::new(".")).join(c);
+            Some(CoefficientFile::read(&p).map_err(|e| Error::format(&p, None, e.to_string()))?)
+        }
+        _ => None,
+    };
+    let model = Model::new(&s, coef).map_err(|e| Error::invalid(path, None, e.to_string()))?;
+    Ok((s, model))
+}
+
+/// Run a loaded scenario.
+pub fn run(path: &Path, s: &Scenario, m: &Model) -> Result<Trajectory> {
+    sim::run(s, m).map_err(|e| Error::invalid(path, None, format!("simulation failed: {e}")))
+}
+
+/// The trajectory as CSV: time, NED position of CO, quaternion, Euler angles (deg), body
+/// velocity, mass, ballast water, battery position, rudder, thrust, buoyancy and its centre,
+/// and the damping, restoring and control force terms (body frame about CO).
+pub fn csv(tr: &Trajectory) -> String {
+    let mut s = String::from(
+        "t_s,x_m,y_m,z_m,qw,qx,qy,qz,roll_deg,pitch_deg,yaw_deg,u_mps,v_mps,w_mps,p_radps,q_radps,r_radps,mass_kg,ballast_water_kg,battery_x_m,rudder_deg,thrust_n,buoyancy_n,xb_m,yb_m,zb_m",
+    );
+    for term in ["damping", "restoring", "control"] {
+        for n in FORCE_NAMES {
+            let _ = write!(s, ",{term}_{n}");
+        }
+    }
+    s.push('\n');
+    for r in &tr.rows {
+        let y = &r.state;
+        let _ = write!(s, "{}", r.t);
+        for v in &y[..7] {
+            let _ = write!(s, ",{v}");
+        }
+        for e in r.euler {
+            let _ = write!(s, ",{}", e.to_degrees());
+        }
+        for v in &y[7..13] {
+            let _ = write!(s, ",{v}");
+        }
+        let f = &r.forces;
+        let _ = write!(
+            s,
+            ",{},{},{},{},{},{},{},{},{}",
+            f.mass,
+            y[13],
+            y[14],
+            y[15].to_degrees(),
+            r.thrust_n,
+            f.buoyancy_n,
+            f.cob[0],
+            f.cob[1],
+            f.cob[2]
+        );
+        for t in [f.damping, f.restoring, f.control] {
+            for v in t {
+                let _ = write!(s, ",{v}");
+            }
+        }
+        s.push('\n');
+    }
+    s
+}
