@@ -22,7 +22,8 @@ pub struct Cli {
 pub enum Command {
     /// Run the main job on the bundled example batch (cfd_results/example): ingest, write
     /// the samples table, fit the coefficients (coefficients/<batch>.json), write the fit
-    /// report and plots.
+    /// report and plots, the default buoyancy table with its plots, the mesh of the default
+    /// hull and its cross-check, and run the validation scenarios.
     Run {
         /// The batch folder.
         #[arg(long, default_value = "cfd_results/example")]
@@ -30,6 +31,9 @@ pub enum Command {
         /// Folder for the reports and tables.
         #[arg(long, default_value = "reports")]
         reports: PathBuf,
+        /// Folder of the validation scenarios to run.
+        #[arg(long, default_value = "hydrosim/scenarios")]
+        scenarios: PathBuf,
     },
     /// Read a CFD batch folder, print a summary and write the samples table (CSV).
     Ingest {
@@ -399,7 +403,11 @@ fn simulate(scenario: &Path, output: Option<PathBuf>) -> crate::Result<()> {
 
 fn execute(cmd: Command) -> crate::Result<()> {
     match cmd {
-        Command::Run { batch, reports } => {
+        Command::Run {
+            batch,
+            reports,
+            scenarios,
+        } => {
             let dir = reports.join(batch_name(&batch));
             ingest(&batch, &dir.join("samples.csv"))?;
             let coef = PathBuf::from("coefficients").join(format!("{}.json", batch_name(&batch)));
@@ -420,8 +428,8 @@ fn execute(cmd: Command) -> crate::Result<()> {
                 (1e-3, 1e-3),
             )?;
             // The report's validation cases.
-            let mut files: Vec<PathBuf> = std::fs::read_dir("hydrosim/scenarios")
-                .map_err(|e| crate::Error::io("hydrosim/scenarios", e))?
+            let mut files: Vec<PathBuf> = std::fs::read_dir(&scenarios)
+                .map_err(|e| crate::Error::io(&scenarios, e))?
                 .flatten()
                 .map(|e| e.path())
                 .filter(|p| p.extension().is_some_and(|x| x == "toml"))
