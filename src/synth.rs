@@ -147,64 +147,43 @@ fn body_to_cfd(b: Vec3) -> Vec3 {
 /// CFD origin in the body frame (the nose).
 const CFD_ORIGIN: Vec3 = [0.6, 0.0, 0.0];
 
-/// Seven significant digits, as Fluent's default report output (`0.3308057`, `-7.221022e-06`).
-fn fmt7(v: f64) -> String {
+/// `digits` significant digits as C's `%g` prints them: fixed notation with trailing zeros
+/// trimmed for `1e-4 <= |v| < 10^digits`, otherwise scientific with a signed two-digit
+/// exponent (`-7.221022e-06`).
+fn fmt_sig(v: f64, digits: usize) -> String {
     if v == 0.0 {
         return "0".into();
     }
     let a = v.abs();
-    if (1e-4..1e7).contains(&a) {
-        let digits = 6 - a.log10().floor() as i32;
-        let s = format!("{:.*}", digits.max(0) as usize, v);
+    if a >= 1e-4 && a < 10f64.powi(digits as i32) {
+        let decimals = (digits as i32 - 1 - a.log10().floor() as i32).max(0) as usize;
+        let s = format!("{v:.decimals$}");
         if s.contains('.') {
             s.trim_end_matches('0').trim_end_matches('.').to_string()
         } else {
             s
         }
     } else {
-        let s = format!("{v:.6e}");
+        let s = format!("{v:.*e}", digits - 1);
         let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
         let e: i32 = e.parse().unwrap_or(0);
         format!("{m}e{}{:02}", if e < 0 { '-' } else { '+' }, e.abs())
     }
+}
+
+/// Seven significant digits, as Fluent's default report output (`0.3308057`).
+fn fmt7(v: f64) -> String {
+    fmt_sig(v, 7)
 }
 
 /// Eight significant digits, as Fluent's force reports.
 fn fmt8(v: f64) -> String {
-    let s = fmt7(v);
-    if v == 0.0 {
-        return s;
-    }
-    let a = v.abs();
-    if (1e-4..1e7).contains(&a) {
-        let digits = 7 - a.log10().floor() as i32;
-        let s = format!("{:.*}", digits.max(0) as usize, v);
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        let s = format!("{v:.7e}");
-        let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
-        let e: i32 = e.parse().unwrap_or(0);
-        format!("{m}e{}{:02}", if e < 0 { '-' } else { '+' }, e.abs())
-    }
+    fmt_sig(v, 8)
 }
 
 /// Six significant digits (`%g`), as XY files.
 fn fmt6(v: f64) -> String {
-    if v == 0.0 {
-        return "0".into();
-    }
-    let a = v.abs();
-    if (1e-4..1e6).contains(&a) {
-        let digits = 5 - a.log10().floor() as i32;
-        let s = format!("{:.*}", digits.max(0) as usize, v);
-        if s.contains('.') {
-            s.trim_end_matches('0').trim_end_matches('.').to_string()
-        } else {
-            s
-        }
-    } else {
-        format!("{v:.5e}")
-    }
+    fmt_sig(v, 6)
 }
 
 #[derive(Clone, Copy, PartialEq)]

@@ -304,3 +304,37 @@ fn batch_toml_errors_name_the_line() {
     let e = batch::load(dir.path()).unwrap_err().to_string();
     assert!(e.contains("reflection"), "{e}");
 }
+
+#[test]
+fn the_last_force_report_print_wins_unless_configured() {
+    let block = |fx: f64| {
+        format!(
+            "Forces\n   Forces [N]\nZone  Pressure  Viscous  Total\nhull ({fx} 2 3) (0 0 0) ({fx} 2 3)\n-----\nNet ({fx} 2 3) (0 0 0) ({fx} 2 3)\n\
+             Moments - Moment Center (0 0 0)\n   Moments [N-m]\nZone  Pressure  Viscous  Total\nhull (0.1 0.2 0.3) (0 0 0) (0.1 0.2 0.3)\n---\nNet (0.1 0.2 0.3) (0 0 0) (0.1 0.2 0.3)\n"
+        )
+    };
+    let text = format!(
+        "{}\n  iter  continuity\n  500 1e-4\n{}\n{}",
+        block(1.0),
+        block(1.1),
+        block(1.2)
+    );
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "runs/a.frp", &text);
+    write(
+        dir.path(),
+        "cases.csv",
+        "file,rudder_deg,axis,direction,speed_mps\nruns/a.frp,0,y,+,0.5\n",
+    );
+    write(dir.path(), "batch.toml", ONE_GRID);
+    let s = &batch::load(dir.path()).unwrap().samples[0];
+    assert_eq!(s.tau[0], 1.2);
+    // Three prints: the spread over them (0.1 of 3) is beyond tolerance.
+    assert_eq!(s.status, Status::NotConverged);
+    write(
+        dir.path(),
+        "batch.toml",
+        &format!("[forces]\nprint = \"first\"\n{ONE_GRID}"),
+    );
+    assert_eq!(batch::load(dir.path()).unwrap().samples[0].tau[0], 1.0);
+}

@@ -50,7 +50,7 @@ fn fitted_coefficients_agree_with_the_ground_truth() {
     let (f, truth) = example();
     assert_eq!(f.sets.len(), truth.sets.len());
     let o = &truth.options;
-    let (mut worst_diag, mut worst_z): (f64, f64) = (0.0, 0.0);
+    let (mut worst_diag, mut worst_z, mut worst_l): (f64, f64, f64) = (0.0, 0.0, 0.0);
     for t in &truth.sets {
         let s = f
             .sets
@@ -112,6 +112,7 @@ fn fitted_coefficients_agree_with_the_ground_truth() {
             if i == t.axis.index() {
                 let rel = (s.set.quadratic[i] - t.quadratic[i]).abs() / t.quadratic[i].abs();
                 worst_diag = worst_diag.max(rel);
+                worst_l = worst_l.max((s.set.linear[i] - t.linear[i]).abs() / t.linear[i].abs());
                 // The force over the campaign's speed range, where L and Q act together.
                 for v in [0.3, 0.9, 1.5] {
                     let nu = v * t.direction.sign();
@@ -124,7 +125,7 @@ fn fitted_coefficients_agree_with_the_ground_truth() {
             }
         }
     }
-    eprintln!("worst diagonal Q error {worst_diag:.4}, worst |error| / true se {worst_z:.2}");
+    eprintln!("worst diagonal Q error {worst_diag:.4}, diagonal L error {worst_l:.4}, worst |error| / true se {worst_z:.2}");
     assert!(worst_diag < 0.02, "worst diagonal Q error {worst_diag}");
 }
 

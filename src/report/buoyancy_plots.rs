@@ -1,7 +1,7 @@
 //! Buoyancy plots: V, x_B and z_B over (depth, pitch) as heat maps, and as curves against the
 //! depth at a few pitch angles; and the error plot of a cross-check.
 
-use super::{padded, Png};
+use super::{bounds, padded, Png};
 use crate::error::Result;
 use crate::tables::crosscheck::Report;
 use hydrosim::table::BuoyancyTable;
@@ -51,9 +51,7 @@ pub fn heat_maps(t: &BuoyancyTable, path: &Path) -> Result<PathBuf> {
             ("z_B [m]", &t.zb),
         ];
         for (cell, (name, v)) in root.split_evenly((1, 3)).iter().zip(names) {
-            let (lo, hi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, &x| {
-                (a.0.min(x), a.1.max(x))
-            });
+            let (lo, hi) = bounds(v.iter().copied());
             let mut c = ChartBuilder::on(cell)
                 .caption(format!("{name}: {lo:.4} to {hi:.4}"), ("sans-serif", 16))
                 .margin(8)
@@ -115,9 +113,7 @@ pub fn curves(t: &BuoyancyTable, path: &Path) -> Result<PathBuf> {
             ("z_B [m]", &t.zb),
         ];
         for (cell, (name, v)) in root.split_evenly((1, 3)).iter().zip(names) {
-            let (lo, hi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, &x| {
-                (a.0.min(x), a.1.max(x))
-            });
+            let (lo, hi) = bounds(v.iter().copied());
             let mut c = ChartBuilder::on(cell)
                 .caption(name, ("sans-serif", 16))
                 .margin(8)

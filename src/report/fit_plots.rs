@@ -2,7 +2,7 @@
 //! fitted curve, dropped points and residuals; an overview per rudder angle; and every
 //! coefficient against the rudder angle with error bars (one standard error).
 
-use super::{padded, Png};
+use super::{bounds, padded, Png};
 use crate::batch::{Batch, Status};
 use crate::error::Result;
 use hydrosim::coefficients::{CoefficientFile, FittedSet};
@@ -66,14 +66,7 @@ pub fn set_figure(batch: &Batch, set: &FittedSet, path: &Path) -> Result<PathBuf
             let (top, bottom) = cell.split_vertically(h * 7 / 10);
             let ys: Vec<f64> = pts.iter().map(|p| p.1[i]).collect();
             let fit_line = curve(set, i, nmin, nmax);
-            let lo = ys
-                .iter()
-                .chain(fit_line.iter().map(|p| &p.1))
-                .fold(f64::INFINITY, |a, &v| a.min(v));
-            let hi = ys
-                .iter()
-                .chain(fit_line.iter().map(|p| &p.1))
-                .fold(f64::NEG_INFINITY, |a, &v| a.max(v));
+            let (lo, hi) = bounds(ys.iter().copied().chain(fit_line.iter().map(|p| p.1)));
             let st = set.stats.get(i);
             let cap = match st {
                 Some(s) => format!(
@@ -181,9 +174,7 @@ pub fn overview_figure(
                     .iter()
                     .map(|p| p.1[i])
                     .chain(lines.iter().flatten().map(|p| p.1));
-                let (lo, hi) = all.fold((f64::INFINITY, f64::NEG_INFINITY), |a, v| {
-                    (a.0.min(v), a.1.max(v))
-                });
+                let (lo, hi) = bounds(all);
                 let mut c = ChartBuilder::on(cell)
                     .caption(
                         format!("{} from {axis}", FORCE_NAMES[i]),
@@ -249,12 +240,8 @@ pub fn rudder_figure(file: &CoefficientFile, axis: VelocityAxis, path: &Path) ->
                         .collect();
                     series.push((dir, v));
                 }
-                let (lo, hi) = series
-                    .iter()
-                    .flat_map(|s| s.1.iter())
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
-                        (a.0.min(p.1 - p.2), a.1.max(p.1 + p.2))
-                    });
+                let bars = series.iter().flat_map(|s| s.1.iter());
+                let (lo, hi) = bounds(bars.flat_map(|p| [p.1 - p.2, p.1 + p.2]));
                 let name = format!(
                     "{} {}{}",
                     if term == 0 { "L" } else { "Q" },

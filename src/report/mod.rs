@@ -76,3 +76,12 @@ pub fn padded(lo: f64, hi: f64) -> std::ops::Range<f64> {
     let pad = 0.08 * span;
     (lo - pad)..(hi + pad)
 }
+
+/// Smallest and largest of some values (infinities for none).
+pub fn bounds(values: impl IntoIterator<Item = f64>) -> (f64, f64) {
+    values
+        .into_iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, v| {
+            (a.0.min(v), a.1.max(v))
+        })
+}

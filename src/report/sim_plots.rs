@@ -1,6 +1,6 @@
 //! Simulation plots: x-z path, x-y path, velocities and pitch against time.
 
-use super::{padded, Png};
+use super::{bounds, padded, Png};
 use crate::error::Result;
 use hydrosim::sim::Trajectory;
 use plotters::prelude::*;
@@ -17,12 +17,7 @@ type Panel<'a> = (
 );
 
 fn range(s: &[Series], k: usize) -> (f64, f64) {
-    s.iter()
-        .flatten()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
-            let v = if k == 0 { p.0 } else { p.1 };
-            (a.0.min(v), a.1.max(v))
-        })
+    bounds(s.iter().flatten().map(|p| if k == 0 { p.0 } else { p.1 }))
 }
 
 /// Four panels: x-z path (depth down), x-y path, body velocities, pitch.
