@@ -242,8 +242,8 @@ impl Model {
         })
     }
 
-    /// The state derivative.
-    pub fn derivative(&self, y: &State, c: &Commands) -> Result<State, SimError> {
+    /// The state derivative at time `t` (s; used in errors).
+    pub fn derivative(&self, t: f64, y: &State, c: &Commands) -> Result<State, SimError> {
         let r = &self.robot;
         let f = self.forces(y, c)?;
         let q = [y[3], y[4], y[5], y[6]];
@@ -261,7 +261,7 @@ impl Model {
         }
         let rhs: [f64; 6] =
             std::array::from_fn(|i| f.damping[i] + f.restoring[i] + f.control[i] - cr[i] - ca[i]);
-        let nu_dot = dynamics::solve6(&m, &rhs).ok_or(SimError::Singular(0.0))?;
+        let nu_dot = dynamics::solve6(&m, &rhs).ok_or(SimError::Singular(t))?;
         let p_dot = dynamics::mul(&rot, [nu[0], nu[1], nu[2]]);
         let q_dot = dynamics::quaternion_rate(&q, [nu[3], nu[4], nu[5]], r.quaternion_gain);
         let mut d = [0.0; NSTATE];
@@ -363,10 +363,9 @@ pub fn run(s: &Scenario, model: &Model) -> Result<Trajectory, SimError> {
     loop {
         // Apply actuator ends and events due now.
         let now = |x: f64| (x - t).abs() <= 1e-9;
-        if let Some((ts, v)) = stops.pump.filter(|p| now(p.0)) {
+        if let Some((_, v)) = stops.pump.filter(|p| now(p.0)) {
             y[13] = v;
             cmd.pump_kg_s = 0.0;
-            let _ = ts;
             stops.pump = None;
         }
         if let Some((_, v)) = stops.battery.filter(|p| now(p.0)) {
@@ -440,8 +439,8 @@ pub fn run(s: &Scenario, model: &Model) -> Result<Trajectory, SimError> {
             next = next.min(st.0);
         }
         let c = cmd;
-        let mut f = |_t: f64, yy: &State| -> State {
-            match model.derivative(yy, &c) {
+        let mut f = |tt: f64, yy: &State| -> State {
+            match model.derivative(tt, yy, &c) {
                 Ok(d) => d,
                 Err(e) => {
                     failure.get_or_insert(e);
