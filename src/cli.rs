@@ -370,7 +370,21 @@ fn crosscheck(
     Ok(())
 }
 
-fn simulate(scenario: &Path, output: Option<PathBuf>) -> crate::Result<()> {
+/// Key figures of one validation run, for the summary table.
+struct RunFigures {
+    name: String,
+    description: String,
+    damping: String,
+    deepest: f64,
+    max_descent: f64,
+    max_ascent: f64,
+    end_depth: f64,
+    end_pitch: f64,
+    wall_s: f64,
+    duration: f64,
+}
+
+fn simulate(scenario: &Path, output: Option<PathBuf>) -> crate::Result<RunFigures> {
     let (s, m) = crate::simulate::load(scenario)?;
     let t0 = std::time::Instant::now();
     let tr = crate::simulate::run(scenario, &s, &m)?;
@@ -398,7 +412,44 @@ fn simulate(scenario: &Path, output: Option<PathBuf>) -> crate::Result<()> {
         out.display(),
         png.display()
     );
-    Ok(())
+    let rates = tr
+        .rows
+        .windows(2)
+        .map(|w| (w[1].state[2] - w[0].state[2]) / (w[1].t - w[0].t));
+    let (max_ascent, max_descent) = crate::report::bounds(rates);
+    Ok(RunFigures {
+        name: s.name.clone(),
+        description: s.description.clone(),
+        damping: format!("{:?}", s.damping).to_lowercase(),
+        deepest,
+        max_descent,
+        max_ascent: -max_ascent,
+        end_depth: last.0,
+        end_pitch: last.1,
+        wall_s: wall,
+        duration: s.duration_s,
+    })
+}
+
+fn validation_markdown(runs: &[RunFigures]) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::from("# Validation runs\n\nThe report's cases (iterations 4 to 7), run by `hydrofit run` from `hydrosim/scenarios/`. Depths of CO in m (positive down), vertical speeds in m/s, pitch in degrees. The report's float settles at 0.057 m, level (figures 42 and 43).\n\n| scenario | damping | deepest | fastest descent | fastest ascent | end depth | end pitch | simulated s per wall s | what |\n|---|---|---|---|---|---|---|---|---|\n");
+    for r in runs {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {:.3} | {:.3} | {:.3} | {:.4} | {:.2} | {:.0} | {} |",
+            r.name,
+            r.damping,
+            r.deepest,
+            r.max_descent,
+            r.max_ascent,
+            r.end_depth,
+            r.end_pitch,
+            r.duration / r.wall_s.max(1e-9),
+            r.description
+        );
+    }
+    s
 }
 
 fn execute(cmd: Command) -> crate::Result<()> {
@@ -435,13 +486,20 @@ fn execute(cmd: Command) -> crate::Result<()> {
                 .filter(|p| p.extension().is_some_and(|x| x == "toml"))
                 .collect();
             files.sort();
+            let mut figures = Vec::new();
             for f in files {
                 let name = f
                     .file_stem()
                     .map(|s| s.to_string_lossy().into_owned())
                     .unwrap_or_default();
-                simulate(&f, Some(reports.join("sim").join(format!("{name}.csv"))))?;
+                figures.push(simulate(
+                    &f,
+                    Some(reports.join("sim").join(format!("{name}.csv"))),
+                )?);
             }
+            let md = reports.join("sim").join("validation.md");
+            crate::io::write_atomic(&md, validation_markdown(&figures).as_bytes())?;
+            println!("validation summary: {}", md.display());
         }
         Command::Fit {
             batch_dir,
@@ -517,7 +575,9 @@ fn execute(cmd: Command) -> crate::Result<()> {
                 e.buoyancy.zb
             );
         }
-        Command::Simulate { scenario, output } => simulate(&scenario, output)?,
+        Command::Simulate { scenario, output } => {
+            simulate(&scenario, output)?;
+        }
         Command::Synth { out_dir, seed } => {
             let opts = SynthOptions {
                 seed,

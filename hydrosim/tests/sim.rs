@@ -55,7 +55,11 @@ fn depth_and_pitch(tr: &sim::Trajectory) -> (f64, f64) {
 
 #[test]
 fn both_dive_sequences_reach_the_floor_dive_nose_down_and_come_back_level() {
-    for name in ["dive-sequence-1.toml", "dive-sequence-2.toml"] {
+    for name in [
+        "dive-sequence-1.toml",
+        "dive-sequence-2.toml",
+        "dive-sequence-1-analytic.toml",
+    ] {
         let (s, m) = load(&scenarios_dir().join(name));
         let tr = sim::run(&s, &m).unwrap();
         let (max_depth, min_pitch) = depth_and_pitch(&tr);
