@@ -74,3 +74,34 @@ proptest! {
         let _ = hydrofit::tables::stl::parse(&b, Path::new("x.stl"));
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    #[test]
+    fn config_hull_and_scenario_parsers_never_panic(s in "[a-z_\\[\\]=\" .0-9\\-+\n]{0,200}") {
+        let _ = hydrofit::batch::config::BatchConfig::parse(&s, Path::new("batch.toml"));
+        let _ = hydrosim::hull::Hull::from_toml(&s);
+        let _ = hydrosim::scenario::Scenario::from_toml(&s);
+    }
+
+    #[test]
+    fn mutated_scenarios_never_panic(edits in proptest::collection::vec((any::<prop::sample::Index>(), any::<u8>()), 1..6)) {
+        let base = "name = \"x\"\nduration_s = 1.0\ndamping = \"analytic\"\nrestoring = \"quadrature\"\n[initial]\nposition_m = [0.0, 0.0, 0.5]\n[[event]]\nt_s = 0.5\naction = \"rudder\"\nvalue = 5.0\n";
+        let mut b = base.as_bytes().to_vec();
+        for (at, v) in edits {
+            let i = at.index(b.len());
+            b[i] = v;
+        }
+        if let Ok(text) = std::str::from_utf8(&b) {
+            if let Ok(s) = hydrosim::scenario::Scenario::from_toml(text) {
+                if let Ok(m) = hydrosim::sim::Model::new(&s, None) {
+                    // Short runs only: a mutated duration is capped.
+                    if s.duration_s <= 2.0 {
+                        let _ = hydrosim::sim::run(&s, &m);
+                    }
+                }
+            }
+        }
+    }
+}
