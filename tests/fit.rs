@@ -320,3 +320,11 @@ fn fit_plots_are_written_as_png_files_of_the_stated_size() {
     let n = std::fs::read_dir(dir.path()).unwrap().count();
     assert_eq!(n, files.len());
 }
+
+#[test]
+fn a_single_speed_gives_the_quadratic_term_alone() {
+    let (b, st) = fit::fit_series(&[0.9], &[-9.0], true, false, &FitConfig::default());
+    assert_eq!(b[0], 0.0);
+    assert!((b[1] + 9.0 / 0.81).abs() < 1e-12);
+    assert!(st.fixed_zero && st.n_points == 1);
+}

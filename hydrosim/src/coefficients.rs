@@ -85,7 +85,7 @@ pub struct TermStats {
     pub noise_dominated: bool,
     /// The dissipativity constraint (L <= 0, Q <= 0) was active: solved as a QP.
     pub constrained: bool,
-    /// Terms fixed at zero by the configuration.
+    /// Terms fixed at zero: by the configuration, or L for a series of a single speed.
     pub fixed_zero: bool,
 }
 

@@ -67,7 +67,9 @@ pub fn dissipative_qp(nu: &[f64], y: &[f64]) -> Option<[f64; 2]> {
     }
 }
 
-/// Fit one series. `diagonal`: force along the velocity axis (constrained dissipative).
+/// Fit one series. `diagonal`: force along the velocity axis (constrained dissipative);
+/// `zero`: the term is fixed at 0 by the configuration. A series of one point gives the
+/// quadratic term alone (L = 0, flagged `fixed_zero`).
 pub fn fit_series(
     nu: &[f64],
     y: &[f64],
@@ -97,6 +99,13 @@ pub fn fit_series(
         )
     };
     let Some(full) = ols::fit(nu, y, [true, true], [0.0; 2]) else {
+        // One speed cannot separate L from Q: fit the quadratic term alone (L = 0), the
+        // report's drag form, and say so through `fixed_zero`.
+        if let Some(q) = ols::fit(nu, y, [false, true], [0.0; 2]) {
+            stats.fixed_zero = true;
+            stats.max_residual = q.resid.iter().fold(0.0f64, |a, r| a.max(r.abs()));
+            return (q.beta, stats);
+        }
         return ([0.0; 2], stats);
     };
     while active.len() > cfg.min_points && active.len() >= 4 {
