@@ -328,3 +328,46 @@ fn a_single_speed_gives_the_quadratic_term_alone() {
     assert!((b[1] + 9.0 / 0.81).abs() < 1e-12);
     assert!(st.fixed_zero && st.n_points == 1);
 }
+
+#[test]
+fn terms_forced_to_zero_by_the_batch_config_stay_zero() {
+    let src = root().join("cfd_results/example");
+    let dir = tempfile::tempdir().unwrap();
+    let mut cases = String::from("file,rudder_deg,axis,direction,speed_mps\n");
+    std::fs::create_dir_all(dir.path().join("runs")).unwrap();
+    for line in std::fs::read_to_string(src.join("cases.csv"))
+        .unwrap()
+        .lines()
+        .skip(1)
+    {
+        let f: Vec<&str> = line.split(',').collect();
+        if f[1] == "-10" && f[2] == "x" {
+            cases.push_str(line);
+            cases.push('\n');
+            std::fs::copy(src.join(f[0]), dir.path().join(f[0])).unwrap();
+        }
+    }
+    write(dir.path(), "cases.csv", &cases);
+    let toml = std::fs::read_to_string(src.join("batch.toml")).unwrap();
+    write(
+        dir.path(),
+        "batch.toml",
+        &format!("{toml}\n[grid]\nallow_partial = true\n\n[fit]\nzero = [\"K:u\", \"N:u\"]\n"),
+    );
+    let (f, _) = fit::fit_batch(&batch::load(dir.path()).unwrap()).unwrap();
+    for s in &f.sets {
+        for i in [3, 5] {
+            assert_eq!((s.set.linear[i], s.set.quadratic[i]), (0.0, 0.0));
+            assert!(s.stats[i].fixed_zero);
+        }
+        // The rudder's side force is not forced: it is fitted and clearly non-zero.
+        assert!(s.set.quadratic[1].abs() > 0.05 && !s.stats[1].fixed_zero);
+    }
+    write(
+        dir.path(),
+        "batch.toml",
+        "[grid]\nallow_partial = true\n[fit]\nzero = [\"K-u\"]\n",
+    );
+    let e = batch::load(dir.path()).unwrap_err().to_string();
+    assert!(e.contains("fit.zero") && e.contains("'K-u'"), "{e}");
+}
