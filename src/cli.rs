@@ -42,6 +42,9 @@ pub enum Command {
         /// Output CSV (default: reports/<batch>/samples.csv).
         #[arg(short, long)]
         output: Option<PathBuf>,
+        /// Accept missing runs (as `[grid] allow_partial = true` in batch.toml).
+        #[arg(long)]
+        allow_partial: bool,
     },
     /// Ingest a batch and fit the damping coefficients; write the coefficient file and the
     /// Markdown fit report.
@@ -57,6 +60,9 @@ pub enum Command {
         /// Folder for the Markdown fit report (default: reports/<batch>).
         #[arg(long)]
         report_dir: Option<PathBuf>,
+        /// Accept missing runs (as `[grid] allow_partial = true` in batch.toml).
+        #[arg(long)]
+        allow_partial: bool,
     },
     /// Buoyancy lookup table (displaced volume, centre of buoyancy) over depth and pitch, by
     /// quadrature: JSON for hydrosim and CSV for other tools, plus plots.
@@ -209,17 +215,16 @@ pub fn summary(b: &Batch) -> String {
     s
 }
 
-fn ingest(dir: &Path, out: &Path) -> crate::Result<Batch> {
-    let b = batch::load(dir)?;
+fn ingest(dir: &Path, out: &Path, allow_partial: bool) -> crate::Result<Batch> {
+    let b = batch::load_with(dir, allow_partial)?;
     batch::table::write_samples(&b, out)?;
     print!("{}", summary(&b));
     println!("samples table: {}", out.display());
     Ok(b)
 }
 
-fn fit(dir: &Path, coef: &Path, report_dir: &Path, plots: Option<&Path>) -> crate::Result<()> {
-    let b = batch::load(dir)?;
-    let (file, sum) = crate::fit::fit_batch(&b)?;
+fn fit(b: &Batch, coef: &Path, report_dir: &Path, plots: Option<&Path>) -> crate::Result<()> {
+    let (file, sum) = crate::fit::fit_batch(b)?;
     let mut notes = Vec::new();
     for m in &sum.missing {
         notes.push(format!("missing: {m}"));
@@ -251,7 +256,7 @@ fn fit(dir: &Path, coef: &Path, report_dir: &Path, plots: Option<&Path>) -> crat
     println!("coefficients: {}", coef.display());
     println!("fit report: {}", report.display());
     if let Some(p) = plots {
-        let files = crate::report::fit_plots::write_all(&b, &file, p)?;
+        let files = crate::report::fit_plots::write_all(b, &file, p)?;
         println!("fit plots: {} PNG files in {}", files.len(), p.display());
     }
     Ok(())
@@ -460,9 +465,9 @@ fn execute(cmd: Command) -> crate::Result<()> {
             scenarios,
         } => {
             let dir = reports.join(batch_name(&batch));
-            ingest(&batch, &dir.join("samples.csv"))?;
+            let b = ingest(&batch, &dir.join("samples.csv"), false)?;
             let coef = PathBuf::from("coefficients").join(format!("{}.json", batch_name(&batch)));
-            fit(&batch, &coef, &dir, Some(&dir.join("plots")))?;
+            fit(&b, &coef, &dir, Some(&dir.join("plots")))?;
             // The default buoyancy table, its plots, and the shipped mesh of the default hull.
             buoyancy(
                 None,
@@ -506,21 +511,27 @@ fn execute(cmd: Command) -> crate::Result<()> {
             output,
             plots,
             report_dir,
+            allow_partial,
         } => {
             let coef = output.unwrap_or_else(|| {
                 PathBuf::from("coefficients").join(format!("{}.json", batch_name(&batch_dir)))
             });
             let dir =
                 report_dir.unwrap_or_else(|| PathBuf::from("reports").join(batch_name(&batch_dir)));
-            fit(&batch_dir, &coef, &dir, plots.as_deref())?;
+            let b = batch::load_with(&batch_dir, allow_partial)?;
+            fit(&b, &coef, &dir, plots.as_deref())?;
         }
-        Command::Ingest { batch_dir, output } => {
+        Command::Ingest {
+            batch_dir,
+            output,
+            allow_partial,
+        } => {
             let out = output.unwrap_or_else(|| {
                 PathBuf::from("reports")
                     .join(batch_name(&batch_dir))
                     .join("samples.csv")
             });
-            ingest(&batch_dir, &out)?;
+            ingest(&batch_dir, &out, allow_partial)?;
         }
         Command::Buoyancy {
             hull,

@@ -129,3 +129,50 @@ fn simulate_writes_the_trajectory_and_plot_and_reports_bad_scenarios() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("bad.toml:6:") && err.contains("jump"), "{err}");
 }
+
+#[test]
+fn fit_on_a_partial_batch_with_allow_partial_says_what_is_missing() {
+    let src = root().join("cfd_results/example");
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir_all(dir.path().join("runs")).unwrap();
+    let mut cases = String::from("file,rudder_deg,axis,direction,speed_mps\n");
+    for line in std::fs::read_to_string(src.join("cases.csv"))
+        .unwrap()
+        .lines()
+        .skip(1)
+    {
+        let f: Vec<&str> = line.split(',').collect();
+        if f[1] == "-5" && f[2] == "x" {
+            cases.push_str(line);
+            cases.push('\n');
+            std::fs::copy(src.join(f[0]), dir.path().join(f[0])).unwrap();
+        }
+    }
+    write(dir.path(), "cases.csv", &cases);
+    std::fs::copy(src.join("batch.toml"), dir.path().join("batch.toml")).unwrap();
+    let coef = dir.path().join("c.json");
+    let run = |extra: &[&str]| {
+        hydrofit()
+            .arg("fit")
+            .arg(dir.path())
+            .arg("-o")
+            .arg(&coef)
+            .arg("--report-dir")
+            .arg(dir.path().join("rep"))
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    let o = run(&[]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("110 of the 120 expected runs are missing"));
+    assert!(!coef.exists());
+    let o = run(&["--allow-partial"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("fit: 2 sets") && out.contains("missing: rudder -5 deg, axis v: no runs"),
+        "{out}"
+    );
+    assert!(coef.exists() && dir.path().join("rep/fit-report.md").exists());
+}

@@ -135,14 +135,21 @@ fn hash_file(dir: &Path, path: &Path) -> Result<InputFile> {
 
 /// Load a batch folder: manifest, optional `batch.toml`, every run, grid completeness.
 pub fn load(dir: &Path) -> Result<Batch> {
+    load_with(dir, false)
+}
+
+/// [`load`], accepting missing runs when `allow_partial` is set (as `[grid] allow_partial`
+/// in `batch.toml` does).
+pub fn load_with(dir: &Path, allow_partial: bool) -> Result<Batch> {
     let toml_path = dir.join("batch.toml");
     let mut meta_inputs = Vec::new();
-    let config = if toml_path.is_file() {
+    let mut config = if toml_path.is_file() {
         meta_inputs.push(hash_file(dir, &toml_path)?);
         BatchConfig::read(&toml_path)?
     } else {
         BatchConfig::default()
     };
+    config.grid.allow_partial |= allow_partial;
     let cases = manifest::read(dir)?;
     meta_inputs.insert(0, hash_file(dir, &dir.join("cases.csv"))?);
     let grid = check_grid(&cases, &config);
@@ -153,7 +160,7 @@ pub fn load(dir: &Path) -> Result<Batch> {
             None,
             format!(
                 "{} of the {} expected runs are missing ({}{}); set [grid] allow_partial = true \
-                 in batch.toml to accept a partial batch",
+                 in batch.toml, or pass --allow-partial, to accept a partial batch",
                 grid.missing.len(),
                 grid.expected,
                 list.join("; "),
