@@ -132,24 +132,7 @@ fn simulate_writes_the_trajectory_and_plot_and_reports_bad_scenarios() {
 
 #[test]
 fn fit_on_a_partial_batch_with_allow_partial_says_what_is_missing() {
-    let src = root().join("cfd_results/example");
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::create_dir_all(dir.path().join("runs")).unwrap();
-    let mut cases = String::from("file,rudder_deg,axis,direction,speed_mps\n");
-    for line in std::fs::read_to_string(src.join("cases.csv"))
-        .unwrap()
-        .lines()
-        .skip(1)
-    {
-        let f: Vec<&str> = line.split(',').collect();
-        if f[1] == "-5" && f[2] == "x" {
-            cases.push_str(line);
-            cases.push('\n');
-            std::fs::copy(src.join(f[0]), dir.path().join(f[0])).unwrap();
-        }
-    }
-    write(dir.path(), "cases.csv", &cases);
-    std::fs::copy(src.join("batch.toml"), dir.path().join("batch.toml")).unwrap();
+    let dir = crate::example_subset("-5", "x", "");
     let coef = dir.path().join("c.json");
     let run = |extra: &[&str]| {
         hydrofit()

@@ -194,36 +194,15 @@ fn dissipativity_qp_matches_the_analytic_solution() {
 
 #[test]
 fn a_partial_batch_fits_and_says_what_is_missing() {
-    let src = root().join("cfd_results/example");
-    let dir = tempfile::tempdir().unwrap();
-    let mut cases = String::from("file,rudder_deg,axis,direction,speed_mps\n");
-    for line in std::fs::read_to_string(src.join("cases.csv"))
-        .unwrap()
-        .lines()
-        .skip(1)
-    {
-        let f: Vec<&str> = line.split(',').collect();
-        if f[1] == "-5" && f[2] == "x" {
-            cases.push_str(line);
-            cases.push('\n');
-            let data = std::fs::read(src.join(f[0])).unwrap();
-            std::fs::create_dir_all(dir.path().join("runs")).unwrap();
-            std::fs::write(dir.path().join(f[0]), data).unwrap();
-        }
-    }
-    write(dir.path(), "cases.csv", &cases);
-    let toml = std::fs::read_to_string(src.join("batch.toml")).unwrap();
-    write(
-        dir.path(),
-        "batch.toml",
-        &format!("{toml}\n[grid]\nallow_partial = true\n"),
-    );
+    let dir = crate::example_subset("-5", "x", "[grid]\nallow_partial = true\n");
+    let cases = std::fs::read_to_string(dir.path().join("cases.csv")).unwrap();
     let b = batch::load(dir.path()).unwrap();
     assert_eq!(b.grid.missing.len(), 110);
     let (f, sum) = fit::fit_batch(&b).unwrap();
     assert_eq!(f.sets.len(), 2, "rudder -5, axis u, both directions");
-    assert_eq!(sum.missing.len(), 2, "{:?}", sum.missing); // axes v and w
-                                                           // One direction only: the other is borrowed and flagged.
+    // Axes v and w have no runs.
+    assert_eq!(sum.missing.len(), 2, "{:?}", sum.missing);
+    // One direction only: the other is borrowed and flagged.
     let mut cases1 = String::from("file,rudder_deg,axis,direction,speed_mps\n");
     for l in cases.lines().skip(1).filter(|l| l.contains(",+,")) {
         cases1.push_str(l);
@@ -331,28 +310,10 @@ fn a_single_speed_gives_the_quadratic_term_alone() {
 
 #[test]
 fn terms_forced_to_zero_by_the_batch_config_stay_zero() {
-    let src = root().join("cfd_results/example");
-    let dir = tempfile::tempdir().unwrap();
-    let mut cases = String::from("file,rudder_deg,axis,direction,speed_mps\n");
-    std::fs::create_dir_all(dir.path().join("runs")).unwrap();
-    for line in std::fs::read_to_string(src.join("cases.csv"))
-        .unwrap()
-        .lines()
-        .skip(1)
-    {
-        let f: Vec<&str> = line.split(',').collect();
-        if f[1] == "-10" && f[2] == "x" {
-            cases.push_str(line);
-            cases.push('\n');
-            std::fs::copy(src.join(f[0]), dir.path().join(f[0])).unwrap();
-        }
-    }
-    write(dir.path(), "cases.csv", &cases);
-    let toml = std::fs::read_to_string(src.join("batch.toml")).unwrap();
-    write(
-        dir.path(),
-        "batch.toml",
-        &format!("{toml}\n[grid]\nallow_partial = true\n\n[fit]\nzero = [\"K:u\", \"N:u\"]\n"),
+    let dir = crate::example_subset(
+        "-10",
+        "x",
+        "[grid]\nallow_partial = true\n\n[fit]\nzero = [\"K:u\", \"N:u\"]\n",
     );
     let (f, _) = fit::fit_batch(&batch::load(dir.path()).unwrap()).unwrap();
     for s in &f.sets {
