@@ -141,6 +141,9 @@ pub enum Command {
         /// PRNG seed.
         #[arg(long, default_value_t = SynthOptions::default().seed)]
         seed: u64,
+        /// Multiply the measurement noise (relative part and floors) by this factor.
+        #[arg(long, default_value_t = 1.0)]
+        noise_scale: f64,
     },
 }
 
@@ -589,10 +592,25 @@ fn execute(cmd: Command) -> crate::Result<()> {
         Command::Simulate { scenario, output } => {
             simulate(&scenario, output)?;
         }
-        Command::Synth { out_dir, seed } => {
+        Command::Synth {
+            out_dir,
+            seed,
+            noise_scale,
+        } => {
+            let d = SynthOptions::default();
+            if !(noise_scale.is_finite() && noise_scale >= 0.0) {
+                return Err(crate::error::Error::invalid(
+                    Path::new("--noise-scale"),
+                    None,
+                    format!("expected a finite factor >= 0, found {noise_scale}"),
+                ));
+            }
             let opts = SynthOptions {
                 seed,
-                ..SynthOptions::default()
+                noise_rel: d.noise_rel * noise_scale,
+                noise_abs_force: d.noise_abs_force * noise_scale,
+                noise_abs_moment: d.noise_abs_moment * noise_scale,
+                ..d
             };
             let t = synth::write_batch(&out_dir, &opts)?;
             println!(

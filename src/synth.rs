@@ -41,14 +41,18 @@ pub struct SynthOptions {
     pub iteration_noise_rel: f64,
 }
 
+/// The example batch's noise: 0.05 % of each converged component plus 0.5 mN (0.25 mN m), a
+/// run converged to about four significant figures (the report converged its scaled
+/// residuals to 1e-3..1e-5). Five speeds then identify a diagonal L to about 0.6 % (one
+/// standard error, weighted fit); at 0.2 % + 2 mN it would be only about 2.2 %.
 impl Default for SynthOptions {
     fn default() -> Self {
         SynthOptions {
             seed: 20240601,
             iterations: 800,
-            noise_rel: 0.002,
-            noise_abs_force: 0.002,
-            noise_abs_moment: 0.001,
+            noise_rel: 0.0005,
+            noise_abs_force: 0.0005,
+            noise_abs_moment: 0.00025,
             iteration_noise_rel: 5e-6,
         }
     }

@@ -5,7 +5,7 @@
 use crate::{root, write};
 use hydrofit::batch;
 use hydrofit::fit::{self, FitConfig};
-use hydrofit::synth::Truth;
+use hydrofit::synth::{SynthOptions, Truth};
 use hydrosim::coefficients::{CoefficientFile, MIRROR};
 use hydrosim::frame::{Direction, VelocityAxis};
 
@@ -19,17 +19,18 @@ fn example() -> (CoefficientFile, Truth) {
     (f, truth)
 }
 
-/// The sampling standard deviation of the OLS estimates of one series under the noise the
-/// generator injected (sigma_k = noise_rel |tau_k| + abs, independent): the sandwich
-/// (X'X)^-1 X' diag(sigma^2) X (X'X)^-1 from the ground truth, not from the fit.
-fn true_se(nu: &[f64], sigma: &[f64]) -> [f64; 2] {
-    let d: Vec<[f64; 2]> = nu.iter().map(|&v| [v, v * v.abs()]).collect();
+/// The sampling standard deviation of the estimates of one series under the noise the
+/// generator injected (`sigma` per point, independent), for the weights `w` the fit used:
+/// the sandwich `(X'WX)^-1 X'W diag(sigma^2) W X (X'WX)^-1`, from the ground truth and not
+/// from the fit's residuals.
+fn true_se(nu: &[f64], w: &[f64], sigma: &[f64]) -> [f64; 2] {
     let (mut a, mut m) = ([[0.0; 2]; 2], [[0.0; 2]; 2]);
-    for (x, s) in d.iter().zip(sigma) {
+    for ((&v, &wk), &s) in nu.iter().zip(w).zip(sigma) {
+        let x = [v, v * v.abs()];
         for r in 0..2 {
             for c in 0..2 {
-                a[r][c] += x[r] * x[c];
-                m[r][c] += x[r] * x[c] * s * s;
+                a[r][c] += wk * x[r] * x[c];
+                m[r][c] += wk * wk * x[r] * x[c] * s * s;
             }
         }
     }
@@ -45,12 +46,28 @@ fn true_se(nu: &[f64], sigma: &[f64]) -> [f64; 2] {
     [cov[0][0].sqrt(), cov[1][1].sqrt()]
 }
 
-#[test]
-fn fitted_coefficients_agree_with_the_ground_truth() {
-    let (f, truth) = example();
+/// How a fitted file compares with the ground truth that made its batch.
+#[derive(Debug, Default)]
+struct Agreement {
+    /// Worst relative error of the diagonal L and Q.
+    diag_l: f64,
+    diag_q: f64,
+    /// Worst relative error of the diagonal force at 0.3, 0.9 and 1.5 m/s.
+    diag_force: f64,
+    /// |error| / the fit's own standard error, every free term.
+    z_own: Vec<f64>,
+    /// |error| / the true sampling standard deviation, every free term.
+    z_true: Vec<f64>,
+    /// The fit's standard error / the true sampling standard deviation.
+    se_ratio: Vec<f64>,
+    /// Diagonal L error / its true sampling standard deviation.
+    z_diag_l: Vec<f64>,
+}
+
+fn agreement(f: &CoefficientFile, truth: &Truth) -> Agreement {
     assert_eq!(f.sets.len(), truth.sets.len());
     let o = &truth.options;
-    let (mut worst_diag, mut worst_z, mut worst_l): (f64, f64, f64) = (0.0, 0.0, 0.0);
+    let mut a = Agreement::default();
     for t in &truth.sets {
         let s = f
             .sets
@@ -90,7 +107,31 @@ fn fitted_coefficients_agree_with_the_ground_truth() {
                 .iter()
                 .map(|r| o.noise_rel * r.tau_model[i].abs() + abs)
                 .collect();
-            let se = true_se(&nu, &sigma);
+            // The weights of the fit: 1 / sigma^2 of the file's noise model at the fitted
+            // values (ordinary least squares without one).
+            let w: Vec<f64> = nu
+                .iter()
+                .map(|&v| {
+                    f.noise_model
+                        .as_ref()
+                        .map_or(1.0, |m| m.sigma(i, s.set.force(v)[i]).powi(-2))
+                })
+                .collect();
+            let se = true_se(&nu, &w, &sigma);
+            if i == t.axis.index() {
+                let rel = |g: f64, w: f64| (g - w).abs() / w.abs();
+                a.diag_l = a.diag_l.max(rel(s.set.linear[i], t.linear[i]));
+                a.diag_q = a.diag_q.max(rel(s.set.quadratic[i], t.quadratic[i]));
+                a.z_diag_l
+                    .push((s.set.linear[i] - t.linear[i]).abs() / se[0]);
+                for v in [0.3, 0.9, 1.5] {
+                    let nu = v * t.direction.sign();
+                    a.diag_force = a.diag_force.max(rel(s.set.force(nu)[i], t.force(nu)[i]));
+                }
+            }
+            if st.fixed_zero || st.constrained {
+                continue;
+            }
             for (k, (got, want)) in [
                 (s.set.linear[i], t.linear[i]),
                 (s.set.quadratic[i], t.quadratic[i]),
@@ -98,40 +139,132 @@ fn fitted_coefficients_agree_with_the_ground_truth() {
             .into_iter()
             .enumerate()
             {
-                let z = (got - want).abs() / se[k];
-                worst_z = worst_z.max(z);
-                assert!(
-                    z <= 3.5,
-                    "rudder {} {} {} comp {i} term {k}: {got} vs {want}, true se {}",
-                    t.rudder_deg,
-                    t.axis,
-                    t.direction,
-                    se[k]
-                );
-            }
-            if i == t.axis.index() {
-                let rel = (s.set.quadratic[i] - t.quadratic[i]).abs() / t.quadratic[i].abs();
-                worst_diag = worst_diag.max(rel);
-                worst_l = worst_l.max((s.set.linear[i] - t.linear[i]).abs() / t.linear[i].abs());
-                // The force over the campaign's speed range, where L and Q act together.
-                for v in [0.3, 0.9, 1.5] {
-                    let nu = v * t.direction.sign();
-                    let (got, want) = (s.set.force(nu)[i], t.force(nu)[i]);
-                    assert!(
-                        (got - want).abs() <= 0.02 * want.abs(),
-                        "diagonal force at {nu}: {got} vs {want}"
-                    );
-                }
+                let e = (got - want).abs();
+                a.z_own.push(e / st.std_error[k]);
+                a.z_true.push(e / se[k]);
+                a.se_ratio.push(st.std_error[k] / se[k]);
             }
         }
     }
-    eprintln!("worst diagonal Q error {worst_diag:.4}, diagonal L error {worst_l:.4}, worst |error| / true se {worst_z:.2}");
-    assert!(worst_diag < 0.02, "worst diagonal Q error {worst_diag}");
+    a
+}
+
+/// The standard errors are calibrated: |error| / se behaves like |N(0, 1)| over the batch.
+/// The L and Q of one series are strongly correlated, so terms beyond a bound come in pairs:
+/// the bands below allow for that (a count beyond 3 se is printed, not asserted).
+fn assert_calibrated(z: &[f64], what: &str) {
+    let n = z.len() as f64;
+    let within = |c: f64| z.iter().filter(|&&v| v <= c).count() as f64 / n;
+    let beyond3 = z.iter().filter(|&&v| v > 3.0).count();
+    let max = z.iter().copied().fold(0.0, f64::max);
+    let mean_sq = z.iter().map(|v| v * v).sum::<f64>() / n;
+    eprintln!(
+        "{what}: {} terms, within 1 se {:.3}, within 2 se {:.3}, beyond 3 se {beyond3}, max {max:.2}, mean z^2 {mean_sq:.3}",
+        z.len(),
+        within(1.0),
+        within(2.0)
+    );
+    // 0.683 and 0.954 for a normal; 3 binomial standard deviations of n / 2 pairs.
+    let band = |p: f64| 3.0 * (p * (1.0 - p) / (n / 2.0)).sqrt();
+    assert!(
+        (within(1.0) - 0.683).abs() < band(0.683),
+        "{what}: within 1 se {}",
+        within(1.0)
+    );
+    assert!(
+        (within(2.0) - 0.954).abs() < band(0.954),
+        "{what}: within 2 se {}",
+        within(2.0)
+    );
+    // E z^2 = 1, variance 2 per term, twice that for fully correlated pairs: 3 sd is 0.35.
+    assert!((mean_sq - 1.0).abs() < 0.35, "{what}: mean z^2 {mean_sq}");
+    // The largest of n normals stays under the family-wise (Sidak) 0.1 % critical value.
+    assert!(max < 4.3, "{what}: largest {max}");
 }
 
 #[test]
-fn every_injected_outlier_is_found_and_no_clean_point_is_dropped() {
+fn fitted_coefficients_agree_with_the_ground_truth() {
     let (f, truth) = example();
+    let a = agreement(&f, &truth);
+    eprintln!(
+        "example: diagonal L {:.4}, Q {:.4}, force {:.4}; se ratio {:.3}..{:.3}",
+        a.diag_l,
+        a.diag_q,
+        a.diag_force,
+        a.se_ratio.iter().copied().fold(f64::INFINITY, f64::min),
+        a.se_ratio.iter().copied().fold(0.0, f64::max)
+    );
+    assert!(a.diag_l < 0.02, "worst diagonal L error {}", a.diag_l);
+    assert!(a.diag_q < 0.02, "worst diagonal Q error {}", a.diag_q);
+    assert!(
+        a.diag_force < 0.02,
+        "worst diagonal force error {}",
+        a.diag_force
+    );
+    // Every term but the few the batch forces to zero has a free estimate and a se.
+    assert!(a.z_own.len() >= 250, "{}", a.z_own.len());
+    // The standard errors are honest: within 20 % of the true sampling standard deviation.
+    for r in &a.se_ratio {
+        assert!((0.8..1.25).contains(r), "se / true se {r}");
+    }
+    assert_calibrated(&a.z_true, "example, true se");
+    assert_calibrated(&a.z_own, "example, own se");
+}
+
+/// A second realisation at four times the example's noise (0.2 % + 2 mN / 1 mN m) and another
+/// seed: the fit degrades as the standard errors say, and the standard errors stay honest.
+#[test]
+fn at_four_times_the_noise_the_errors_follow_the_standard_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let opts = SynthOptions {
+        seed: 7,
+        noise_rel: 0.002,
+        noise_abs_force: 0.002,
+        noise_abs_moment: 0.001,
+        ..SynthOptions::default()
+    };
+    let truth = hydrofit::synth::write_batch(dir.path(), &opts).unwrap();
+    let b = batch::load(dir.path()).unwrap();
+    let (f, _) = fit::fit_batch(&b).unwrap();
+    let m = f.noise_model.as_ref().expect("pooled noise model");
+    for (got, want) in [
+        (m.floor_force_n, 0.002),
+        (m.floor_moment_nm, 0.001),
+        (m.relative, 0.002),
+    ] {
+        assert!(
+            (got - want).abs() < 0.25 * want,
+            "noise model {got} vs {want}"
+        );
+    }
+    // The weighted test finds the injected outliers here too (ordinary least squares misses
+    // the Z x 0.8 one at this noise) and drops no clean point.
+    let (dropped, injected) = dropped_and_injected(&f, &truth);
+    assert_eq!(dropped, injected);
+    let a = agreement(&f, &truth);
+    eprintln!(
+        "4x noise: diagonal L {:.4}, Q {:.4}, force {:.4}",
+        a.diag_l, a.diag_q, a.diag_force
+    );
+    assert!(a.diag_q < 0.02, "worst diagonal Q error {}", a.diag_q);
+    assert!(
+        a.diag_force < 0.02,
+        "worst diagonal force error {}",
+        a.diag_force
+    );
+    // L is only identified to a few per cent here, and its errors are what the se predict.
+    assert!(a.z_diag_l.iter().all(|z| *z < 4.0), "{:?}", a.z_diag_l);
+    for r in &a.se_ratio {
+        assert!((0.75..1.33).contains(r), "se / true se {r}");
+    }
+    assert_calibrated(&a.z_true, "4x noise, true se");
+    assert_calibrated(&a.z_own, "4x noise, own se");
+}
+
+/// The points a fit dropped and the outliers the generator injected, as (rudder, axis,
+/// nu, component), sorted.
+type Point = (f64, usize, f64, usize);
+fn dropped_and_injected(f: &CoefficientFile, truth: &Truth) -> (Vec<Point>, Vec<Point>) {
     let mut dropped = Vec::new();
     for s in &f.sets {
         for (i, st) in s.stats.iter().enumerate() {
@@ -157,6 +290,13 @@ fn every_injected_outlier_is_found_and_no_clean_point_is_dropped() {
         .collect();
     injected.sort_by(|a, b| a.partial_cmp(b).unwrap());
     dropped.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    (dropped, injected)
+}
+
+#[test]
+fn every_injected_outlier_is_found_and_no_clean_point_is_dropped() {
+    let (f, truth) = example();
+    let (dropped, injected) = dropped_and_injected(&f, &truth);
     assert_eq!(injected.len(), 3);
     assert_eq!(dropped, injected);
 }
@@ -271,13 +411,17 @@ fn the_coefficient_file_round_trips_and_reruns_are_byte_identical() {
     let (f2, _) =
         fit::fit_batch(&batch::load(&root().join("cfd_results/example")).unwrap()).unwrap();
     fit::write_coefficients(&f2, &p2).unwrap();
-    assert_eq!(std::fs::read(&p1).unwrap(), std::fs::read(&p2).unwrap());
+    assert!(
+        std::fs::read(&p1).unwrap() == std::fs::read(&p2).unwrap(),
+        "reruns differ"
+    );
     let back = CoefficientFile::read(&p1).unwrap();
     assert_eq!(back, f);
     // The committed coefficient file is what `hydrofit run` writes.
-    assert_eq!(
-        std::fs::read(&p1).unwrap(),
-        std::fs::read(root().join("coefficients/example.json")).unwrap()
+    assert!(
+        std::fs::read(&p1).unwrap()
+            == std::fs::read(root().join("coefficients/example.json")).unwrap(),
+        "coefficients/example.json differs from a fresh fit: rerun `hydrofit run`"
     );
     assert!(back.added_mass.matrix[1][1] > 0.0 && back.rotational.quadratic[2] < 0.0);
 }
@@ -331,4 +475,59 @@ fn terms_forced_to_zero_by_the_batch_config_stay_zero() {
     );
     let e = batch::load(dir.path()).unwrap_err().to_string();
     assert!(e.contains("fit.zero") && e.contains("'K-u'"), "{e}");
+}
+
+#[test]
+fn weighting_none_is_the_reports_ordinary_least_squares() {
+    let dir = crate::example_subset(
+        "0",
+        "x",
+        "[grid]\nallow_partial = true\n\n[fit]\nweighting = \"none\"\n",
+    );
+    let b = batch::load(dir.path()).unwrap();
+    let (f, _) = fit::fit_batch(&b).unwrap();
+    assert!(f.noise_model.is_none());
+    // Surge, positive direction: L and Q from the normal equations by hand.
+    let s = f
+        .sets
+        .iter()
+        .find(|s| s.set.axis == VelocityAxis::U && s.set.direction == Direction::Positive)
+        .unwrap();
+    let pts: Vec<(f64, f64)> = b
+        .samples
+        .iter()
+        .filter(|x| x.velocity[0] > 0.0)
+        .map(|x| (x.velocity[0], x.tau[0]))
+        .collect();
+    assert_eq!(pts.len(), 5);
+    let (mut a, mut c, mut d, mut p, mut q) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for &(v, t) in &pts {
+        let (x1, x2) = (v, v * v);
+        a += x1 * x1;
+        c += x1 * x2;
+        d += x2 * x2;
+        p += x1 * t;
+        q += x2 * t;
+    }
+    let det = a * d - c * c;
+    let (l, qq) = ((d * p - c * q) / det, (a * q - c * p) / det);
+    assert!((s.set.linear[0] - l).abs() < 1e-9 * l.abs());
+    assert!((s.set.quadratic[0] - qq).abs() < 1e-9 * qq.abs());
+    assert!(s.stats.iter().all(|st| st.chi2_dof.is_none()));
+    // The default weights the same points and reports chi2 / dof.
+    let pooled = crate::example_subset("0", "x", "[grid]\nallow_partial = true\n");
+    let (g, _) = fit::fit_batch(&batch::load(pooled.path()).unwrap()).unwrap();
+    assert!(g.noise_model.is_some());
+    assert!(g
+        .sets
+        .iter()
+        .all(|s| s.stats.iter().all(|st| st.chi2_dof.is_some())));
+    // An unknown weighting is refused with the key named.
+    write(
+        dir.path(),
+        "batch.toml",
+        "[grid]\nallow_partial = true\n[fit]\nweighting = \"huber\"\n",
+    );
+    let e = batch::load(dir.path()).unwrap_err().to_string();
+    assert!(e.contains("batch.toml") && e.contains("huber"), "{e}");
 }

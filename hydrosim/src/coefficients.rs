@@ -56,7 +56,7 @@ pub struct DroppedPoint {
     pub reason: String,
     /// Externally studentised residual of the point.
     pub t: f64,
-    /// Its deviation from the prediction of the other points, relative to the series' max |tau|.
+    /// Its deviation from the prediction of the other points, relative to that prediction.
     pub rel_deviation: f64,
 }
 
@@ -87,6 +87,40 @@ pub struct TermStats {
     pub constrained: bool,
     /// Terms fixed at zero: by the configuration, or L for a series of a single speed.
     pub fixed_zero: bool,
+    /// Reduced chi-square of a weighted fit, `sum (r / sigma)^2 / (n - p)` under the file's
+    /// [`NoiseModel`]: about 1 when the series scatters as the noise model says (absent for
+    /// ordinary least squares or without degrees of freedom).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub chi2_dof: Option<f64>,
+}
+
+/// The noise model of the converged CFD values that weighted the fits: the standard
+/// deviation of a converged component is `floor + relative * |tau|`, estimated from the
+/// residuals of all the batch's fits together.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct NoiseModel {
+    /// Floor of the forces' standard deviation, N.
+    pub floor_force_n: f64,
+    /// Floor of the moments' standard deviation, N m.
+    pub floor_moment_nm: f64,
+    /// Relative part, dimensionless.
+    pub relative: f64,
+    /// Residual degrees of freedom behind the estimate.
+    pub dof: usize,
+    /// How it was estimated, in words.
+    pub method: String,
+}
+
+impl NoiseModel {
+    /// Standard deviation of component `i` (0..3 forces, N; 3..6 moments, N m) at `tau`.
+    pub fn sigma(&self, i: usize, tau: f64) -> f64 {
+        let floor = if i < 3 {
+            self.floor_force_n
+        } else {
+            self.floor_moment_nm
+        };
+        floor + self.relative * tau.abs()
+    }
 }
 
 /// A fitted set: the coefficients and how they were obtained.
@@ -161,6 +195,10 @@ pub struct CoefficientFile {
     pub rotational: Rotational,
     /// Added mass (analytic).
     pub added_mass: AddedMass,
+    /// The noise model that weighted the fits (absent: ordinary least squares). An optional
+    /// addition to version 1.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub noise_model: Option<NoiseModel>,
     /// Provenance.
     pub provenance: Provenance,
 }

@@ -224,6 +224,23 @@ pub struct FitConfig {
     pub dissipative: bool,
     /// Terms forced to zero, as `"component:axis"`, e.g. `"K:u"` (roll moment from surge).
     pub zero: Vec<String>,
+    /// How the points of a series are weighted (default `pooled`).
+    pub weighting: Weighting,
+}
+
+/// Weighting of the least-squares fits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Weighting {
+    /// Weighted least squares with a noise model `sigma = floor + relative |tau|` (a floor for
+    /// forces, one for moments, one relative part) estimated from the residuals of all the
+    /// batch's series together; standard errors from that model. Falls back to `none` when
+    /// the batch has fewer than 20 residual degrees of freedom.
+    #[default]
+    Pooled,
+    /// Ordinary least squares per series, standard errors from the series' own residuals
+    /// (n - 2 degrees of freedom), as the report did.
+    None,
 }
 
 impl Default for FitConfig {
@@ -235,6 +252,7 @@ impl Default for FitConfig {
             min_points: 3,
             dissipative: true,
             zero: Vec::new(),
+            weighting: Weighting::Pooled,
         }
     }
 }

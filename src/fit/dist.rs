@@ -117,6 +117,8 @@ mod tests {
         assert!((t_critical(0.05, 2.0) - 4.303).abs() < 1e-3);
         assert!((t_critical(0.01, 2.0) - 9.925).abs() < 1e-3);
         assert!((t_critical(0.05, 10.0) - 2.228).abs() < 1e-3);
+        // Large dof (the pooled noise model's): t(0.975, 400) = 1.9659, near z = 1.9600.
+        assert!((t_critical(0.05, 400.0) - 1.9659).abs() < 1e-3);
         // Closed form for 2 dof: t = sqrt(2 / (alpha (2 - alpha)) - 2).
         let a: f64 = 0.002;
         assert!((t_critical(a, 2.0) - (2.0 / (a * (2.0 - a)) - 2.0).sqrt()).abs() < 1e-6);

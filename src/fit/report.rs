@@ -71,6 +71,22 @@ pub fn markdown(f: &CoefficientFile, notes: &[String]) -> String {
         POOR_NRMSE * 100.0,
         c.other
     );
+    let _ = writeln!(s, "## Weighting\n");
+    match &f.noise_model {
+        Some(m) => {
+            let _ = writeln!(
+                s,
+                "Weighted least squares. Noise model of the converged values, sigma = floor + relative |tau|: force floor {:.3e} N, moment floor {:.3e} N m, relative {:.3e} ({} degrees of freedom; {}). Standard errors follow from it; chi2/dof of a series is about 1 when it scatters as the model says.\n",
+                m.floor_force_n, m.floor_moment_nm, m.relative, m.dof, m.method
+            );
+        }
+        None => {
+            let _ = writeln!(
+                s,
+                "Ordinary least squares per series; standard errors from each series' own residuals.\n"
+            );
+        }
+    }
     if !notes.is_empty() {
         let _ = writeln!(s, "## Notes\n");
         for n in notes {
@@ -79,10 +95,10 @@ pub fn markdown(f: &CoefficientFile, notes: &[String]) -> String {
         s.push('\n');
     }
     let _ = writeln!(s, "## Every fit, worst first (by NRMSE)\n");
-    let _ = writeln!(s, "| rudder deg | axis | dir | comp | L | se(L) | Q | se(Q) | R^2 | NRMSE | max resid | cond | n | flags |");
+    let _ = writeln!(s, "| rudder deg | axis | dir | comp | L | se(L) | Q | se(Q) | R^2 | NRMSE | max resid | chi2/dof | cond | n | flags |");
     let _ = writeln!(
         s,
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     );
     let mut rows = Vec::new();
     for set in &f.sets {
@@ -107,7 +123,7 @@ pub fn markdown(f: &CoefficientFile, notes: &[String]) -> String {
         }
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {:.4e} | {:.2e} | {:.4e} | {:.2e} | {:.5} | {:.2e} | {:.2e} | {:.1} | {} | {} |",
+            "| {} | {} | {} | {} | {:.4e} | {:.2e} | {:.4e} | {:.2e} | {:.5} | {:.2e} | {:.2e} | {} | {:.1} | {} | {} |",
             set.set.rudder_deg,
             set.set.axis,
             set.set.direction,
@@ -119,6 +135,7 @@ pub fn markdown(f: &CoefficientFile, notes: &[String]) -> String {
             st.r2,
             st.nrmse,
             st.max_residual,
+            st.chi2_dof.map_or("-".to_string(), |c| format!("{c:.2}")),
             st.condition,
             st.n_points,
             flags.join("; ")
