@@ -26,7 +26,14 @@ fn main() {
         hydrofit::fit::fit_batch(&b).unwrap()
     });
     let b = hydrofit::batch::load(&example).unwrap();
-    time("fit only", 20, || hydrofit::fit::fit_batch(&b).unwrap());
+    time("fit only (pooled weights, default)", 20, || {
+        hydrofit::fit::fit_batch(&b).unwrap()
+    });
+    let mut ols = b.clone();
+    ols.config.fit.weighting = hydrofit::fit::Weighting::None;
+    time("fit only (weighting = none)", 20, || {
+        hydrofit::fit::fit_batch(&ols).unwrap()
+    });
     let (coef, _) = hydrofit::fit::fit_batch(&b).unwrap();
     let plots = std::env::temp_dir().join("hydrofit-bench-plots");
     time("fit plots (31 PNG files)", 3, || {
