@@ -79,6 +79,29 @@ fn synth_reproduces_the_committed_example_batch_byte_for_byte() {
         n += 1;
     }
     assert!(n > 120, "{n} files");
+    // --noise-scale multiplies the noise in the ground truth; a bad factor writes nothing.
+    let four = dir.path().join("four");
+    let o = hydrofit()
+        .args(["synth", "--noise-scale", "4"])
+        .arg(&four)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let t: hydrofit::synth::Truth =
+        serde_json::from_str(&std::fs::read_to_string(four.join("ground_truth.json")).unwrap())
+            .unwrap();
+    let d = hydrofit::synth::SynthOptions::default();
+    assert_eq!(t.options.noise_rel, 4.0 * d.noise_rel);
+    assert_eq!(t.options.noise_abs_moment, 4.0 * d.noise_abs_moment);
+    let bad = dir.path().join("bad");
+    let o = hydrofit()
+        .args(["synth", "--noise-scale=-1"])
+        .arg(&bad)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--noise-scale"));
+    assert!(!bad.exists());
 }
 
 fn walk(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
