@@ -5,7 +5,7 @@
 use super::{bounds, padded, Png};
 use crate::batch::{Batch, Status};
 use crate::error::Result;
-use hydrosim::coefficients::{CoefficientFile, FittedSet};
+use hydrosim::coefficients::{CoefficientFile, FittedSet, NoiseModel};
 use hydrosim::frame::{Direction, VelocityAxis, FORCE_NAMES};
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
@@ -46,8 +46,14 @@ fn is_dropped(set: &FittedSet, i: usize, nu: f64) -> bool {
         .is_some_and(|st| st.dropped.iter().any(|d| d.nu == nu))
 }
 
-/// One figure for a set: six components, each with data + fit above and residuals below.
-pub fn set_figure(batch: &Batch, set: &FittedSet, path: &Path) -> Result<PathBuf> {
+/// One figure for a set: six components, each with data + fit above and residuals below;
+/// with a noise model the residual panels show its +-2 sigma band (orange).
+pub fn set_figure(
+    batch: &Batch,
+    set: &FittedSet,
+    noise: Option<&NoiseModel>,
+    path: &Path,
+) -> Result<PathBuf> {
     let png = Png::new(path)?;
     let pts = points(batch, set);
     let draw = || -> std::result::Result<(), Box<dyn std::error::Error + '_>> {
@@ -104,7 +110,20 @@ pub fn set_figure(batch: &Batch, set: &FittedSet, path: &Path) -> Result<PathBuf
                 .iter()
                 .map(|p| (p.0, p.1[i] - set.set.force(p.0)[i]))
                 .collect();
-            let rmax = res.iter().fold(1e-12f64, |a, r| a.max(r.1.abs()));
+            // +-2 sigma of the noise model along the fitted curve.
+            let band: Vec<(f64, f64)> = noise
+                .map(|m| {
+                    curve(set, i, nmin, nmax)
+                        .into_iter()
+                        .map(|(x, f)| (x, 2.0 * m.sigma(i, f)))
+                        .collect()
+                })
+                .unwrap_or_default();
+            let rmax = res
+                .iter()
+                .map(|r| r.1.abs())
+                .chain(band.iter().map(|b| b.1))
+                .fold(1e-12f64, f64::max);
             let mut r = ChartBuilder::on(&bottom)
                 .margin(6)
                 .x_label_area_size(28)
@@ -119,6 +138,12 @@ pub fn set_figure(batch: &Batch, set: &FittedSet, path: &Path) -> Result<PathBuf
                 vec![(nmin, 0.0), (nmax, 0.0)],
                 BLACK.mix(0.4),
             ))?;
+            for sign in [1.0, -1.0] {
+                r.draw_series(LineSeries::new(
+                    band.iter().map(|&(x, b)| (x, sign * b)),
+                    RGBColor(230, 120, 0).stroke_width(2),
+                ))?;
+            }
             r.draw_series(res.iter().map(|&(x, y)| {
                 let color = if is_dropped(set, i, x) { RED } else { BLACK };
                 Circle::new((x, y), 3, color.filled())
@@ -301,7 +326,12 @@ pub fn write_all(batch: &Batch, file: &CoefficientFile, dir: &Path) -> Result<Ve
                 "neg"
             }
         );
-        out.push(set_figure(batch, s, &dir.join(name))?);
+        out.push(set_figure(
+            batch,
+            s,
+            file.noise_model.as_ref(),
+            &dir.join(name),
+        )?);
     }
     for r in file.rudder_angles() {
         out.push(overview_figure(
