@@ -208,14 +208,15 @@ impl Default for GridConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct FitConfig {
-    /// Significance of the outlier test: a point is dropped when its externally studentised
-    /// residual exceeds the two-sided Bonferroni critical value at `outlier_alpha / n`
-    /// (default 0.01) ...
+    /// Significance of the outlier test: a point is dropped when its deviation from the other
+    /// points' prediction, standardised, exceeds the two-sided Bonferroni critical value at
+    /// `outlier_alpha / n` (default 0.01; n the series' points, or the batch's points with
+    /// the pooled noise model) ...
     pub outlier_alpha: f64,
     /// ... and it deviates from the prediction of the other points by more than this fraction
     /// of that prediction (default 0.05): statistical and practical significance.
     pub outlier_min_deviation: f64,
-    /// A series whose model is not significant at this level (F test of L = Q = 0) is
+    /// A series whose model is not significant at this level (test of L = Q = 0) is
     /// noise-dominated: its coefficients are near 0 and no point is dropped (default 0.01).
     pub noise_alpha: f64,
     /// Never fewer points than this in a fit (default 3).

@@ -262,10 +262,15 @@ pub fn fit_series_weighted(
             }
         }
         let Some((t, k, e, pred)) = worst else { break };
-        let crit = match noise {
-            Some(m) => dist::t_critical(cfg.outlier_alpha / m.family.max(n) as f64, m.dof as f64),
-            None => dist::t_critical(cfg.outlier_alpha / n as f64, (n - 1 - 2) as f64),
+        let (family, dof, what) = match noise {
+            Some(m) => (
+                m.family.max(n),
+                m.dof,
+                "deviation / sigma of the noise model",
+            ),
+            None => (n, n - 1 - 2, "externally studentised residual"),
         };
+        let crit = dist::t_critical(cfg.outlier_alpha / family as f64, dof as f64);
         let rel = if pred != 0.0 {
             e.abs() / pred.abs()
         } else {
@@ -277,7 +282,7 @@ pub fn fit_series_weighted(
                 nu: nu[i],
                 value: y[i],
                 reason: format!(
-                    "studentised residual {:.1} > {:.1} (Bonferroni, alpha {}) and {:.1} % off the other points' prediction (> {:.1} %)",
+                    "{what} {:.1} > {:.1} (t, {dof} dof, Bonferroni alpha {} over {family} points) and {:.1} % off the other points' prediction (> {:.1} %)",
                     t.abs(),
                     crit,
                     cfg.outlier_alpha,
@@ -293,16 +298,18 @@ pub fn fit_series_weighted(
         }
     }
     let (an, ay) = sub(&active);
-    let mut fit = ols::fit(&an, &ay, [true, true], [0.0; 2]).unwrap_or(full);
-    stats.noise_dominated = significance(&ay, &fit) > cfg.noise_alpha;
-    let mut weights: Option<Vec<f64>> = None;
-    if let Some(noise) = noise {
-        if let Some((f, w)) = irls(&an, &ay, noise) {
-            stats.noise_dominated = significance_known(&f) > cfg.noise_alpha;
-            fit = f;
-            weights = Some(w);
+    let (mut fit, weights, p) = match noise.and_then(|m| irls(&an, &ay, m)) {
+        Some((f, w)) => {
+            let p = significance_known(&f);
+            (f, Some(w), p)
         }
-    }
+        None => {
+            let f = ols::fit(&an, &ay, [true, true], [0.0; 2]).unwrap_or(full);
+            let p = significance(&ay, &f);
+            (f, None, p)
+        }
+    };
+    stats.noise_dominated = p > cfg.noise_alpha;
     let wref = weights.as_deref();
     if diagonal && cfg.dissipative && (fit.beta[0] > 0.0 || fit.beta[1] > 0.0) {
         if let Some(b) = dissipative_qp_weighted(&an, &ay, wref) {
@@ -572,16 +579,8 @@ pub fn estimate_noise(residuals: &[(usize, Residual)]) -> Option<NoiseModel> {
     let has = [rows.iter().any(|r| r.0), rows.iter().any(|r| !r.0)];
     // Start: each floor the RMS residual of its kind, the relative part the RMS of r / |tau|
     // over the points whose |tau| is above the median.
-    let rms = |v: &mut dyn Iterator<Item = f64>| -> f64 {
-        let (s, n) = v.fold((0.0, 0usize), |(s, n), x| (s + x * x, n + 1));
-        if n == 0 {
-            1.0
-        } else {
-            (s / n as f64).sqrt()
-        }
-    };
-    let f0 = rms(&mut rows.iter().filter(|r| r.0).map(|r| r.2));
-    let m0 = rms(&mut rows.iter().filter(|r| !r.0).map(|r| r.2));
+    let f0 = rms(rows.iter().filter(|r| r.0).map(|r| r.2));
+    let m0 = rms(rows.iter().filter(|r| !r.0).map(|r| r.2));
     let mut taus: Vec<f64> = rows.iter().map(|r| r.1).collect();
     taus.sort_by(f64::total_cmp);
     let median = taus.get(taus.len() / 2).copied().unwrap_or(0.0);
@@ -615,6 +614,16 @@ pub fn estimate_noise(residuals: &[(usize, Residual)]) -> Option<NoiseModel> {
         dof,
         method: "pooled over the batch: maximum likelihood of r / sqrt(1 - h) ~ N(0, sigma^2), residuals beyond 5 sigma capped, alternated with the weighted fits 4 times".into(),
     })
+}
+
+/// Root mean square of `v` (1 when empty: a neutral starting scale).
+fn rms(v: impl Iterator<Item = f64>) -> f64 {
+    let (s, n) = v.fold((0.0, 0usize), |(s, n), x| (s + x * x, n + 1));
+    if n == 0 {
+        1.0
+    } else {
+        (s / n as f64).sqrt()
+    }
 }
 
 /// Minimise `f` over three variables by Nelder-Mead from `x0` with an initial simplex of
