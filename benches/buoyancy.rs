@@ -1,4 +1,5 @@
-//! Buoyancy-table benchmarks (plain harness, release build, one thread):
+//! Buoyancy-table benchmarks (plain harness, release build): the quadrature tables (one
+//! thread) and the mesh tables of a 100,000-facet mesh (one and two threads):
 //! `cargo bench --bench buoyancy`.
 
 use hydrofit::tables;
@@ -7,6 +8,7 @@ use hydrosim::table::BuoyancyTable;
 use std::time::Instant;
 
 fn main() {
+    mesh_tables();
     let h = Hull::default();
     for (name, (z, t)) in [
         (
@@ -43,5 +45,111 @@ fn main() {
     println!(
         "one inclined partly wet pose: {:.0} ns",
         start.elapsed().as_secs_f64() * 1e9 / n as f64
+    );
+}
+
+/// A faired robot hull (offsets: a round nose and tail on the report's cylinder) meshed with
+/// 256 facets around and 197 rings along: 100,864 facets.
+fn faired_mesh() -> hydrofit::tables::mesh::Mesh {
+    use hydrosim::hull::Piece;
+    let r0 = 0.06875;
+    let x: Vec<f64> = (0..=48).map(|k| -0.6 + 0.025 * k as f64).collect();
+    let r = x
+        .iter()
+        .map(|&x: &f64| {
+            let e = ((x.abs() - 0.45) / 0.15).max(0.0);
+            r0 * (1.0 - e * e).max(0.0).sqrt()
+        })
+        .collect();
+    let hull = Hull {
+        name: "faired".into(),
+        pieces: vec![Piece::Offsets { x, r, file: None }],
+    };
+    hydrofit::tables::mesh::Mesh::from_triangles(&tables::stl::mesh_hull(&hull, 256, 197))
+}
+
+/// The report's grid from a 100,000-facet mesh: the sweep on 1 and 2 threads, against
+/// clipping every facet at every pose (timed on a sample of poses and scaled).
+fn mesh_tables() {
+    use hydrofit::tables::mesh::{check, clip, table, Pose};
+    let mesh = faired_mesh();
+    let t0 = Instant::now();
+    let summary = match check(&mesh) {
+        Ok(s) => s,
+        Err(d) => panic!(
+            "the bench mesh is unsound: {d} {:?} of {}",
+            d.facet().map(|f| mesh.triangle(f - 1)),
+            mesh.facets.len()
+        ),
+    };
+    println!(
+        "mesh checks (closed, oriented, degenerate, self-intersection, volume), {} facets: {:.0} ms",
+        summary.facets,
+        t0.elapsed().as_secs_f64() * 1e3
+    );
+    let (z, t) = tables::report_axes();
+    let source = hydrosim::table::MeshSource {
+        file: "bench".into(),
+        sha256: String::new(),
+        facets: summary.facets,
+        volume_m3: summary.volume,
+    };
+    let mut sweep_2 = 0.0;
+    for threads in [1, 2] {
+        let t0 = Instant::now();
+        let tab = table::MeshTable::compute(&mesh, source.clone(), z, t, table::upright(), threads);
+        let s = t0.elapsed().as_secs_f64();
+        std::hint::black_box(&tab);
+        println!(
+            "report grid ({} poses) from {} facets by the sweep, {threads} thread(s): {:.2} s",
+            z.n * t.n,
+            summary.facets,
+            s
+        );
+        sweep_2 = s;
+    }
+    // Every pose partly wet: the default grid (fully emerged to fully submerged, +-90 deg).
+    let rb = (mesh.bounding_radius() * 1000.0).ceil() / 1000.0;
+    let (zd, td) = (
+        hydrosim::table::GridAxis::new(-rb, rb, 0.001),
+        hydrosim::table::GridAxis::new(-90.0, 90.0, 1.0),
+    );
+    let t0 = Instant::now();
+    std::hint::black_box(table::MeshTable::compute(
+        &mesh,
+        source.clone(),
+        zd,
+        td,
+        table::upright(),
+        2,
+    ));
+    println!(
+        "default grid ({} poses, nearly all cut by the surface) by the sweep, 2 threads: {:.2} s",
+        zd.n * td.n,
+        t0.elapsed().as_secs_f64()
+    );
+    // Direct clipping: 1,000 poses spread over the grid (every 546th), one thread.
+    let n = 1000;
+    let t0 = Instant::now();
+    let mut acc = 0.0;
+    for k in 0..n {
+        let idx = k * (z.n * t.n / n);
+        let (i, j) = (idx / t.n, idx % t.n);
+        let pose = Pose {
+            z0: z.at(i),
+            theta: t.at(j).to_radians(),
+            phi: 0.0,
+        };
+        acc += clip::submerged(&mesh, pose).volume;
+    }
+    std::hint::black_box(acc);
+    let per_pose = t0.elapsed().as_secs_f64() / n as f64;
+    let whole = per_pose * (z.n * t.n) as f64;
+    println!(
+        "direct clipping: {:.2} ms per pose, so {:.0} s for the report grid on one thread ({:.0} s on two); the sweep on two threads is {:.0}x faster",
+        per_pose * 1e3,
+        whole,
+        whole / 2.0,
+        whole / 2.0 / sweep_2
     );
 }

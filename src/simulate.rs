@@ -9,7 +9,8 @@ use hydrosim::sim::{self, Model, Trajectory};
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// Read a scenario file and build its model (the coefficient path is relative to the file).
+/// Read a scenario file and build its model (the coefficient and buoyancy-table paths are
+/// relative to the file).
 pub fn load(path: &Path) -> Result<(Scenario, Model)> {
     let text = crate::error::read_text(path)?;
     let s = Scenario::from_toml(&text).map_err(|e| Error::format(path, e.line, e.message))?;
@@ -20,7 +21,14 @@ pub fn load(path: &Path) -> Result<(Scenario, Model)> {
         }
         _ => None,
     };
-    let model = Model::new(&s, coef).map_err(|e| Error::invalid(path, None, e.to_string()))?;
+    let table = match &s.buoyancy_table {
+        Some(t) => Some(crate::tables::read_table(
+            &path.parent().unwrap_or(Path::new(".")).join(t),
+        )?),
+        None => None,
+    };
+    let model = Model::with_table(&s, coef, table)
+        .map_err(|e| Error::invalid(path, None, e.to_string()))?;
     Ok((s, model))
 }
 

@@ -1,6 +1,7 @@
 //! Buoyancy tables, STL meshes and the cross-checks.
 
 use crate::{root, write};
+use hydrofit::tables::mesh::{clip, Mesh, Pose};
 use hydrofit::tables::{self, crosscheck, stl};
 use hydrosim::hull::Hull;
 use hydrosim::hydrostatics::submerged;
@@ -10,6 +11,16 @@ use std::process::Command;
 const L: f64 = 1.2;
 const R: f64 = 0.06875;
 
+/// Volume and centre of buoyancy of a triangle soup by direct clipping, heel 0.
+fn mesh_submerged(tris: &[stl::Tri], z0: f64, theta: f64) -> hydrosim::hydrostatics::Buoyancy {
+    let pose = Pose {
+        z0,
+        theta,
+        phi: 0.0,
+    };
+    clip::submerged(&Mesh::from_triangles(tris), pose).buoyancy()
+}
+
 #[test]
 fn a_closed_mesh_fully_submerged_has_the_prism_volume_exactly() {
     // The mesh is the inscribed 256-gon prism: V = N/2 r^2 sin(2 pi / N) L.
@@ -18,7 +29,7 @@ fn a_closed_mesh_fully_submerged_has_the_prism_volume_exactly() {
     assert_eq!(mesh.len(), 4 * n);
     let prism = 0.5 * n as f64 * R * R * (2.0 * PI / n as f64).sin() * L;
     for th in [0.0, 0.3, -1.0, PI / 2.0] {
-        let b = stl::mesh_submerged(&mesh, 1.0, th);
+        let b = mesh_submerged(&mesh, 1.0, th);
         assert!(
             (b.volume - prism).abs() < 1e-12 * prism,
             "{} vs {prism}",
@@ -26,7 +37,7 @@ fn a_closed_mesh_fully_submerged_has_the_prism_volume_exactly() {
         );
         assert!(b.xb.abs() < 1e-12 && b.zb.abs() < 1e-12);
     }
-    assert_eq!(stl::mesh_submerged(&mesh, -1.0, 0.2).volume, 0.0);
+    assert_eq!(mesh_submerged(&mesh, -1.0, 0.2).volume, 0.0);
 }
 
 #[test]
@@ -40,7 +51,7 @@ fn mesh_and_quadrature_agree_to_the_faceting_error_and_converge_at_second_order(
             let z0 = -0.6 + 0.1 * i as f64;
             for k in -6..=6 {
                 let th = f64::to_radians(15.0 * k as f64 + 0.5);
-                let (m, q) = (stl::mesh_submerged(&mesh, z0, th), submerged(&h, z0, th));
+                let (m, q) = (mesh_submerged(&mesh, z0, th), submerged(&h, z0, th));
                 w = w.max((m.volume - q.volume).abs() / total);
             }
         }
@@ -76,12 +87,12 @@ fn binary_stl_round_trips_and_ascii_stl_parses() {
         facet normal 1 1 1\n outer loop\n vertex 1 0 0\n vertex 0 1 0\n vertex 0 0 1\n endloop\n endfacet\nendsolid t\n";
     let p = write(dir.path(), "t.stl", ascii);
     let t = stl::read(&p).unwrap();
-    let b = stl::mesh_submerged(&t, 5.0, 0.0);
+    let b = mesh_submerged(&t, 5.0, 0.0);
     assert!((b.volume - 1.0 / 6.0).abs() < 1e-14, "{}", b.volume);
     assert!((b.xb - 0.25).abs() < 1e-14 && (b.zb - 0.25).abs() < 1e-14);
     // CO 0.5 m above the surface, level: wet where body z > 0.5, the corner tetrahedron of
     // edge 1/2 at (0, 0, 1): V = (1/2)^3 / 6, centroid (1/8, 1/8, 5/8).
-    let b = stl::mesh_submerged(&t, -0.5, 0.0);
+    let b = mesh_submerged(&t, -0.5, 0.0);
     assert!((b.volume - 0.125 / 6.0).abs() < 1e-14, "{}", b.volume);
     assert!(
         (b.xb - 0.125).abs() < 1e-14 && (b.zb - 0.625).abs() < 1e-14,
@@ -117,7 +128,12 @@ fn stl_errors_name_the_problem() {
 #[test]
 fn cad_crosscheck_passes_on_closed_forms_and_fails_with_exit_1_on_a_wrong_value() {
     let fixture = root().join("tests/fixtures/cad-closed-form.csv");
-    let r = crosscheck::against_cad(&Hull::default(), &fixture, (1e-12, 1e-12)).unwrap();
+    let r = crosscheck::against_cad(
+        crosscheck::Computed::Quadrature(&Hull::default()),
+        &fixture,
+        (1e-12, 1e-12),
+    )
+    .unwrap();
     assert_eq!(r.poses.len(), 11);
     assert!(r.failures().is_empty(), "{}", r.summary());
     let dir = tempfile::tempdir().unwrap();
@@ -151,9 +167,13 @@ fn cad_crosscheck_passes_on_closed_forms_and_fails_with_exit_1_on_a_wrong_value(
         "bad2.csv",
         "z0_m,theta_deg,volume_m3,xb_m\n0,0,1,0\n",
     );
-    let e = crosscheck::against_cad(&Hull::default(), &bad, (1e-3, 1e-3))
-        .unwrap_err()
-        .to_string();
+    let e = crosscheck::against_cad(
+        crosscheck::Computed::Quadrature(&Hull::default()),
+        &bad,
+        (1e-3, 1e-3),
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("expected the columns"), "{e}");
 }
 
@@ -168,8 +188,12 @@ fn the_shipped_mesh_is_what_the_tool_writes_and_passes_the_crosscheck() {
         "hydrofit mesh of hull report-cylinder",
     )
     .unwrap();
-    assert_eq!(std::fs::read(&p).unwrap(), std::fs::read(&shipped).unwrap());
-    let r = crosscheck::against_stl(&Hull::default(), &shipped, (2e-4, 1e-4)).unwrap();
+    assert!(
+        std::fs::read(&p).unwrap() == std::fs::read(&shipped).unwrap(),
+        "the shipped mesh is not what `hydrofit buoyancy --write-stl` writes: run `hydrofit run`"
+    );
+    let body = hydrofit::tables::mesh::load(&shipped).unwrap();
+    let r = crosscheck::against_mesh(&Hull::default(), &body, (2e-4, 1e-4));
     assert!(r.failures().is_empty(), "{}", r.summary());
 }
 

@@ -3,6 +3,8 @@
 mod batch;
 mod cli;
 mod fit;
+mod mesh;
+mod mesh_cli;
 mod props;
 mod readers;
 mod robust;

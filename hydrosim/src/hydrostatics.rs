@@ -286,33 +286,62 @@ pub enum EquilibriumError {
     NoStablePitch,
 }
 
-/// The depth at which the hull at pitch `theta` displaces `volume` (bisection, V is
-/// non-decreasing in depth).
-pub fn depth_for_volume(hull: &Hull, theta: f64, volume: f64) -> f64 {
-    let rb = hull.bounding_radius();
-    let (mut lo, mut hi) = (-rb, rb);
-    for _ in 0..100 {
-        let m = 0.5 * (lo + hi);
-        if submerged(hull, m, theta).volume < volume {
-            lo = m;
-        } else {
-            hi = m;
+/// A body whose displaced volume and centre of buoyancy are known at any pose (depth of CO
+/// `z0` in m, pitch `theta` in rad, heel 0): an axisymmetric [`Hull`] by quadrature, a mesh
+/// by clipping (in hydrofit), a table by interpolation.
+pub trait Displacement {
+    /// Displaced volume and centre of buoyancy (body frame) at the pose.
+    fn submerged(&self, z0: f64, theta: f64) -> Buoyancy;
+    /// Volume of the whole body, m^3.
+    fn total_volume(&self) -> f64;
+    /// Largest distance of the body's surface from CO, m.
+    fn bounding_radius(&self) -> f64;
+    /// The depth at which the body at pitch `theta` displaces `volume` (bisection to the
+    /// last bit, V being non-decreasing in depth). Bodies that know their waterplane area
+    /// may converge faster.
+    fn depth_for_volume(&self, theta: f64, volume: f64) -> f64 {
+        let rb = self.bounding_radius();
+        let (mut lo, mut hi) = (-rb, rb);
+        for _ in 0..100 {
+            let m = 0.5 * (lo + hi);
+            if self.submerged(m, theta).volume < volume {
+                lo = m;
+            } else {
+                hi = m;
+            }
         }
+        0.5 * (lo + hi)
     }
-    0.5 * (lo + hi)
 }
 
-/// The stable floating equilibrium of a hull of `mass` (kg) with its centre of gravity at
+impl Displacement for Hull {
+    fn submerged(&self, z0: f64, theta: f64) -> Buoyancy {
+        submerged(self, z0, theta)
+    }
+    fn total_volume(&self) -> f64 {
+        total_volume(self)
+    }
+    fn bounding_radius(&self) -> f64 {
+        Hull::bounding_radius(self)
+    }
+}
+
+/// The depth at which the hull at pitch `theta` displaces `volume`.
+pub fn depth_for_volume(hull: &Hull, theta: f64, volume: f64) -> f64 {
+    Displacement::depth_for_volume(hull, theta, volume)
+}
+
+/// The stable floating equilibrium of a body of `mass` (kg) with its centre of gravity at
 /// body `(x_g, z_g)` (m) in water of `density` (kg/m^3). Among several stable pitches, the one
 /// closest to level.
-pub fn equilibrium(
-    hull: &Hull,
+pub fn equilibrium<B: Displacement + ?Sized>(
+    body: &B,
     density: f64,
     mass: f64,
     cog: [f64; 2],
 ) -> Result<Equilibrium, EquilibriumError> {
     let needed = mass / density;
-    let total = total_volume(hull);
+    let total = body.total_volume();
     if needed >= total {
         return Err(EquilibriumError::Sinks {
             mass,
@@ -322,8 +351,8 @@ pub fn equilibrium(
     }
     // Horizontal offset (world x) of CoB from CoG: positive pitches the nose up.
     let offset = |theta: f64| {
-        let z0 = depth_for_volume(hull, theta, needed);
-        let b = submerged(hull, z0, theta);
+        let z0 = body.depth_for_volume(theta, needed);
+        let b = body.submerged(z0, theta);
         (b.xb - cog[0]) * theta.cos() + (b.zb - cog[1]) * theta.sin()
     };
     let deg = PI / 180.0;
@@ -351,11 +380,11 @@ pub fn equilibrium(
         prev = (t, f);
     }
     let theta = best.ok_or(EquilibriumError::NoStablePitch)?;
-    let z0 = depth_for_volume(hull, theta, needed);
+    let z0 = body.depth_for_volume(theta, needed);
     Ok(Equilibrium {
         z0,
         theta,
-        buoyancy: submerged(hull, z0, theta),
+        buoyancy: body.submerged(z0, theta),
     })
 }
 

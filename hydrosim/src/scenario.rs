@@ -7,6 +7,7 @@
 //! damping = "cfd"                  # or "analytic" (the report's textbook model)
 //! coefficients = "../../coefficients/example.json"   # relative to this file
 //! restoring = "table"              # or "quadrature" (every step), or "none"
+//! buoyancy_table = "robot-upright.json"   # optional: a table file (a mesh's), else the hull's
 //! integrator = "rk4"               # or "dp45"
 //! [initial]
 //! position_m = [0.0, 0.0, 0.057]   # NED position of CO, z down
@@ -156,6 +157,11 @@ pub struct Scenario {
     pub added_mass: AddedMassSettings,
     /// Restoring model.
     pub restoring: RestoringChoice,
+    /// A buoyancy table file for `restoring = "table"` (written by `hydrofit buoyancy`, for
+    /// a mesh its `-upright.json`), relative to the scenario file. Default: a table made at
+    /// start-up from the robot's hull. The table's zero-heel centre is turned with the roll,
+    /// as for an axisymmetric hull.
+    pub buoyancy_table: Option<String>,
     /// The robot.
     pub robot: Robot,
     /// Initial state.
@@ -184,6 +190,7 @@ impl Default for Scenario {
             },
             added_mass: AddedMassSettings::default(),
             restoring: RestoringChoice::Table,
+            buoyancy_table: None,
             robot: Robot::default(),
             initial: Initial::default(),
             events: Vec::new(),

@@ -5,6 +5,7 @@ use crate::hydrostatics::{submerged, Buoyancy};
 
 use crate::hull::Hull;
 use serde::{Deserialize, Serialize};
+use std::path::Path;
 
 /// A uniform grid axis: `start + k * step`, `k = 0..n`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -48,10 +49,14 @@ impl GridAxis {
 pub struct BuoyancyTable {
     /// Schema name `hydrofit.buoyancy-table`.
     pub schema: String,
-    /// Schema version.
+    /// Schema version: 1 (a hull always), 2 (a hull or a mesh). Both read.
     pub version: u32,
-    /// The hull the table was made for.
-    pub hull: Hull,
+    /// The axisymmetric hull the table was made for by quadrature (`None` for a mesh).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hull: Option<Hull>,
+    /// The mesh the table was made from (`None` for a hull).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mesh: Option<MeshSource>,
     /// Depth of CO below the surface, m (positive down).
     pub z0: GridAxis,
     /// Pitch, degrees (nose up positive).
@@ -68,6 +73,22 @@ pub struct BuoyancyTable {
 
 /// Schema name of the table files.
 pub const TABLE_SCHEMA: &str = "hydrofit.buoyancy-table";
+
+/// Schema version the tables are written with.
+pub const TABLE_VERSION: u32 = 2;
+
+/// Where a mesh table came from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MeshSource {
+    /// The mesh file as it was given.
+    pub file: String,
+    /// SHA-256 of the file's bytes, hex.
+    pub sha256: String,
+    /// Number of facets.
+    pub facets: usize,
+    /// Enclosed volume, m^3.
+    pub volume_m3: f64,
+}
 
 impl BuoyancyTable {
     /// Fill a table by quadrature. For a fore/aft symmetric hull only theta >= 0 is computed
@@ -122,8 +143,9 @@ impl BuoyancyTable {
         };
         BuoyancyTable {
             schema: TABLE_SCHEMA.into(),
-            version: 1,
-            hull: hull.clone(),
+            version: TABLE_VERSION,
+            hull: Some(hull.clone()),
+            mesh: None,
             z0,
             theta_deg,
             method: method.into(),
@@ -131,6 +153,57 @@ impl BuoyancyTable {
             xb,
             zb,
         }
+    }
+
+    /// The name of what the table describes: the hull's name, or the mesh file's.
+    pub fn name(&self) -> String {
+        match (&self.hull, &self.mesh) {
+            (Some(h), _) => h.name.clone(),
+            (None, Some(m)) => Path::new(&m.file)
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| m.file.clone()),
+            (None, None) => "unnamed".into(),
+        }
+    }
+
+    /// Parse a table file (schema versions 1 and 2) and check that its grid and values fit
+    /// together; the message says what is wrong.
+    pub fn from_json(text: &str) -> Result<Self, String> {
+        let t: BuoyancyTable =
+            serde_json::from_str(text).map_err(|e| format!("line {}: {e}", e.line()))?;
+        if t.schema != TABLE_SCHEMA || !(1..=TABLE_VERSION).contains(&t.version) {
+            return Err(format!(
+                "expected schema {TABLE_SCHEMA} version 1 to {TABLE_VERSION}, found {} version {}",
+                t.schema, t.version
+            ));
+        }
+        for (name, a) in [("z0", &t.z0), ("theta_deg", &t.theta_deg)] {
+            if a.n < 2 || a.step.is_nan() || a.step <= 0.0 || !a.start.is_finite() {
+                return Err(format!(
+                    "axis {name}: expected at least 2 points and a positive step, found n {} step {}",
+                    a.n, a.step
+                ));
+            }
+        }
+        let n = t.z0.n * t.theta_deg.n;
+        for (name, v) in [("volume", &t.volume), ("xb", &t.xb), ("zb", &t.zb)] {
+            if v.len() != n {
+                return Err(format!(
+                    "{name}: expected {n} values ({} x {}), found {}",
+                    t.z0.n,
+                    t.theta_deg.n,
+                    v.len()
+                ));
+            }
+            if let Some(k) = v.iter().position(|x| !x.is_finite()) {
+                return Err(format!("{name}[{k}] is not finite"));
+            }
+        }
+        if t.hull.is_none() && t.mesh.is_none() {
+            return Err("expected a hull or a mesh the table was made for".into());
+        }
+        Ok(t)
     }
 
     /// Bilinear interpolation at depth `z0` (m) and pitch `theta` (rad); outside the grid the

@@ -3,6 +3,7 @@
 //! synth); `run` reuses the others. [`Layout`] knows where outputs go. `main.rs` only parses
 //! and calls [`run`].
 
+mod hydrostatics;
 mod pipeline;
 mod tools;
 
@@ -71,13 +72,25 @@ pub enum Command {
         #[arg(long)]
         allow_partial: bool,
     },
-    /// Buoyancy lookup table (displaced volume, centre of buoyancy) over depth and pitch, by
-    /// quadrature: JSON for hydrosim and CSV for other tools, plus plots.
+    /// Buoyancy lookup table (displaced volume, centre of buoyancy) over depth and pitch: by
+    /// quadrature of a hull, or by the sweep over a closed STL mesh (then also heel,
+    /// waterplane area and centre of flotation); JSON for hydrosim and CSV beside it, plots.
     Buoyancy {
         /// Hull TOML (default: the report's cylinder).
-        #[arg(long)]
+        #[arg(long, conflicts_with = "stl")]
         hull: Option<PathBuf>,
-        /// Output JSON (default: reports/tables/buoyancy-<hull>.json; the CSV goes beside it).
+        /// A closed, outward-oriented STL mesh of the body (body frame, CO origin, z down; ASCII
+        /// or binary), checked before use.
+        #[arg(long)]
+        stl: Option<PathBuf>,
+        /// Heel axis for a mesh: start, end and step in degrees (default: heel 0 only).
+        #[arg(long, num_args = 3, value_names = ["START", "END", "STEP"], allow_hyphen_values = true, requires = "stl")]
+        heel_deg: Option<Vec<f64>>,
+        /// Threads for a mesh table (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Output JSON (default: reports/tables/buoyancy-<hull or mesh>.json; the CSV goes
+        /// beside it, and for a mesh the simulator's zero-heel table as <stem>-upright.json).
         #[arg(short, long)]
         output: Option<PathBuf>,
         /// The report's grid (depth 0 to 6 m at 1 mm, pitch 0 to 90 at 1 degree) instead of
@@ -88,19 +101,20 @@ pub enum Command {
         #[arg(long)]
         plots: Option<PathBuf>,
         /// Also write a binary STL mesh of the hull here.
-        #[arg(long)]
-        stl: Option<PathBuf>,
+        #[arg(long, conflicts_with = "stl")]
+        write_stl: Option<PathBuf>,
     },
-    /// Cross-check the quadrature against CAD measurements or an STL mesh; exits with code 1
-    /// when a pose is beyond tolerance.
+    /// Cross-check any two of the quadrature (--hull, default the report's cylinder), a mesh
+    /// (--stl) and CAD measurements (--cad); exits with code 1 when a pose is beyond
+    /// tolerance. CAD is the reference when given, else the mesh.
     Crosscheck {
-        /// Hull TOML (default: the report's cylinder).
+        /// Hull TOML for the quadrature (default: the report's cylinder).
         #[arg(long)]
         hull: Option<PathBuf>,
         /// CAD CSV: z0_m,theta_deg,volume_m3,xb_m,zb_m (other columns ignored).
-        #[arg(long, conflicts_with = "stl", required_unless_present = "stl")]
+        #[arg(long, required_unless_present = "stl")]
         cad: Option<PathBuf>,
-        /// STL mesh of the hull in the body frame (ASCII or binary).
+        /// STL mesh of the body in the body frame (ASCII or binary).
         #[arg(long)]
         stl: Option<PathBuf>,
         /// Output CSV of the per-pose errors (default: reports/crosscheck/<input>.csv; a PNG
@@ -115,11 +129,15 @@ pub enum Command {
         #[arg(long, default_value_t = 1e-3)]
         tol_position: f64,
     },
-    /// Floating equilibrium (depth of CO and trim) for a mass and centre of gravity.
+    /// Floating equilibrium (depth of CO and trim) for a mass and centre of gravity, of a
+    /// hull by quadrature or of a closed STL mesh by clipping.
     Equilibrium {
         /// Hull TOML (default: the report's cylinder).
-        #[arg(long)]
+        #[arg(long, conflicts_with = "stl")]
         hull: Option<PathBuf>,
+        /// A closed STL mesh of the body instead of a hull.
+        #[arg(long)]
+        stl: Option<PathBuf>,
         /// Mass, kg.
         #[arg(long, default_value_t = 17.5)]
         mass: f64,
@@ -295,17 +313,32 @@ fn execute(cmd: Command) -> crate::Result<()> {
         } => pipeline::cmd_fit(&batch_dir, output, plots, report_dir, allow_partial),
         Command::Buoyancy {
             hull,
+            stl,
+            heel_deg,
+            threads,
             output,
             report_grid,
             plots,
-            stl,
-        } => tools::buoyancy(
-            hull.as_deref(),
-            output,
-            report_grid,
-            plots.as_deref(),
-            stl.as_deref(),
-        ),
+            write_stl,
+        } => match stl {
+            Some(mesh) => hydrostatics::buoyancy_mesh(
+                &mesh,
+                hydrostatics::MeshTableOptions {
+                    output,
+                    report_grid,
+                    heel_deg,
+                    threads,
+                    plots,
+                },
+            ),
+            None => hydrostatics::buoyancy(
+                hull.as_deref(),
+                output,
+                report_grid,
+                plots.as_deref(),
+                write_stl.as_deref(),
+            ),
+        },
         Command::Crosscheck {
             hull,
             cad,
@@ -313,7 +346,7 @@ fn execute(cmd: Command) -> crate::Result<()> {
             output,
             tol_volume,
             tol_position,
-        } => tools::crosscheck(
+        } => hydrostatics::crosscheck(
             hull.as_deref(),
             cad.as_deref(),
             stl.as_deref(),
@@ -322,11 +355,18 @@ fn execute(cmd: Command) -> crate::Result<()> {
         ),
         Command::Equilibrium {
             hull,
+            stl,
             mass,
             cog_x,
             cog_z,
             density,
-        } => tools::equilibrium(hull.as_deref(), mass, [cog_x, cog_z], density),
+        } => hydrostatics::equilibrium(
+            hull.as_deref(),
+            stl.as_deref(),
+            mass,
+            [cog_x, cog_z],
+            density,
+        ),
         Command::AddedMass {
             hull,
             method,

@@ -1,7 +1,7 @@
 //! The pipeline commands: `run` (the main job), `ingest` and `fit`, and the summaries they
 //! print.
 
-use super::{tools, Layout};
+use super::{hydrostatics, tools, Layout};
 use crate::batch::{self, Batch, RunFormat, Status};
 use crate::synth::{self, SynthOptions};
 use std::fmt::Write as _;
@@ -182,14 +182,14 @@ pub(super) fn run_all(batch: &Path, layout: &Layout, scenarios: &Path) -> crate:
         Some(&real.join("plots")),
     )?;
     // The default buoyancy table, its plots, and the shipped mesh of the default hull.
-    tools::buoyancy(
+    hydrostatics::buoyancy(
         None,
         Some(layout.tables().join("buoyancy-report-cylinder.json")),
         false,
         Some(&layout.tables()),
         Some(&layout.default_mesh()),
     )?;
-    tools::crosscheck(
+    hydrostatics::crosscheck(
         None,
         None,
         Some(&layout.default_mesh()),

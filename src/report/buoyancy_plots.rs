@@ -43,10 +43,7 @@ pub fn heat_maps(t: &BuoyancyTable, path: &Path) -> Result<PathBuf> {
     super::figure(
         path,
         (1800, 700),
-        &format!(
-            "buoyancy table of {} ({})",
-            t.hull.name, "body frame, z down"
-        ),
+        &format!("buoyancy table of {} ({})", t.name(), "body frame, z down"),
         24,
         |root| {
             let nt = t.theta_deg.n;
@@ -97,7 +94,7 @@ pub fn curves(t: &BuoyancyTable, path: &Path) -> Result<PathBuf> {
     super::figure(
         path,
         (1800, 650),
-        &format!("buoyancy of {} against depth", t.hull.name),
+        &format!("buoyancy of {} against depth", t.name()),
         24,
         |root| {
             let nt = t.theta_deg.n;

@@ -1,10 +1,11 @@
-//! Cross-checks of the quadrature: against CAD measurements (a CSV of poses) and against an
-//! independent mesh computation (an STL clipped by the waterplane).
+//! Cross-checks between any two of the three ways to know a body's hydrostatics: the
+//! quadrature of an axisymmetric hull, the clipping of a closed mesh, and CAD measurements
+//! (a CSV of poses). CAD is the reference when it is one of the two; otherwise the mesh is.
 
-use super::stl;
+use super::mesh::MeshBody;
 use crate::error::{Error, Result};
 use hydrosim::hull::Hull;
-use hydrosim::hydrostatics::{submerged, total_volume, Buoyancy};
+use hydrosim::hydrostatics::{total_volume, Buoyancy, Displacement};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -17,22 +18,22 @@ pub struct PoseCheck {
     pub z0: f64,
     /// Pitch, degrees.
     pub theta_deg: f64,
-    /// The reference (CAD or mesh).
+    /// The reference (CAD, or the mesh against the quadrature).
     pub reference: Buoyancy,
-    /// The quadrature.
-    pub quadrature: Buoyancy,
+    /// The method checked against it (the quadrature, or the mesh against CAD).
+    pub computed: Buoyancy,
 }
 
 impl PoseCheck {
     /// Volume error relative to the reference volume (or to `scale` when given).
     pub fn rel_volume_error(&self, scale: f64) -> f64 {
-        (self.quadrature.volume - self.reference.volume).abs() / scale.max(1e-300)
+        (self.computed.volume - self.reference.volume).abs() / scale.max(1e-300)
     }
     /// Largest CoB coordinate error, m.
     pub fn position_error(&self) -> f64 {
-        (self.quadrature.xb - self.reference.xb)
+        (self.computed.xb - self.reference.xb)
             .abs()
-            .max((self.quadrature.zb - self.reference.zb).abs())
+            .max((self.computed.zb - self.reference.zb).abs())
     }
 }
 
@@ -41,6 +42,8 @@ impl PoseCheck {
 pub struct Report {
     /// What was compared.
     pub what: String,
+    /// The name of the checked method's columns in the CSV (`quad` or `mesh`).
+    pub computed_name: String,
     /// Every pose.
     pub poses: Vec<PoseCheck>,
     /// Volume scale used for relative errors: per pose (CAD) or the hull's total (mesh).
@@ -79,7 +82,8 @@ impl Report {
 
     /// CSV of every pose with both values and the errors.
     pub fn csv(&self) -> String {
-        let mut s = String::from("z0_m,theta_deg,ref_volume_m3,quad_volume_m3,rel_volume_error,ref_xb_m,quad_xb_m,abs_xb_error_m,ref_zb_m,quad_zb_m,abs_zb_error_m\n");
+        let c = &self.computed_name;
+        let mut s = format!("z0_m,theta_deg,ref_volume_m3,{c}_volume_m3,rel_volume_error,ref_xb_m,{c}_xb_m,abs_xb_error_m,ref_zb_m,{c}_zb_m,abs_zb_error_m\n");
         for p in &self.poses {
             let _ = writeln!(
                 s,
@@ -87,14 +91,14 @@ impl Report {
                 p.z0,
                 p.theta_deg,
                 p.reference.volume,
-                p.quadrature.volume,
+                p.computed.volume,
                 p.rel_volume_error(self.scale(p)),
                 p.reference.xb,
-                p.quadrature.xb,
-                (p.quadrature.xb - p.reference.xb).abs(),
+                p.computed.xb,
+                (p.computed.xb - p.reference.xb).abs(),
                 p.reference.zb,
-                p.quadrature.zb,
-                (p.quadrature.zb - p.reference.zb).abs()
+                p.computed.zb,
+                (p.computed.zb - p.reference.zb).abs()
             );
         }
         s
@@ -117,9 +121,39 @@ impl Report {
     }
 }
 
+/// The method a comparison checks, with its name in the CSV.
+pub enum Computed<'a> {
+    /// The quadrature of an axisymmetric hull.
+    Quadrature(&'a Hull),
+    /// The direct clipping of a checked mesh.
+    Mesh(&'a MeshBody),
+}
+
+impl Computed<'_> {
+    fn body(&self) -> &dyn Displacement {
+        match self {
+            Computed::Quadrature(h) => *h,
+            Computed::Mesh(m) => *m,
+        }
+    }
+    fn name(&self) -> &'static str {
+        match self {
+            Computed::Quadrature(_) => "quad",
+            Computed::Mesh(_) => "mesh",
+        }
+    }
+    fn describe(&self) -> String {
+        match self {
+            Computed::Quadrature(h) => format!("quadrature of hull {}", h.name),
+            Computed::Mesh(m) => format!("mesh {} ({} facets)", m.source.file, m.source.facets),
+        }
+    }
+}
+
 /// Compare CAD measurements (`z0_m,theta_deg,volume_m3,xb_m,zb_m`; other columns ignored,
-/// `#` comment lines allowed; body frame, CO origin, z down) with the quadrature.
-pub fn against_cad(hull: &Hull, path: &Path, tolerance: (f64, f64)) -> Result<Report> {
+/// `#` comment lines allowed; body frame, CO origin, z down) with the quadrature or a mesh.
+pub fn against_cad(computed: Computed<'_>, path: &Path, tolerance: (f64, f64)) -> Result<Report> {
+    let body = computed.body();
     let text = crate::error::read_text(path)?;
     let mut rdr = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
@@ -166,25 +200,25 @@ pub fn against_cad(hull: &Hull, path: &Path, tolerance: (f64, f64)) -> Result<Re
                 xb: v[3],
                 zb: v[4],
             },
-            quadrature: submerged(hull, v[0], v[1].to_radians()),
+            computed: body.submerged(v[0], v[1].to_radians()),
         });
     }
     if poses.is_empty() {
         return Err(Error::format(path, None, "no poses after the header"));
     }
     Ok(Report {
-        what: format!("CAD {}", path.display()),
+        what: format!("CAD {} against the {}", path.display(), computed.describe()),
+        computed_name: computed.name().into(),
         poses,
         volume_scale: None,
         tolerance,
     })
 }
 
-/// Compare an STL mesh of the hull (body frame) with the quadrature over a grid of poses:
+/// Compare a mesh of the hull (body frame) with the quadrature over a grid of poses:
 /// 13 depths across the hull's bounding radius x pitch -90 to 90 at 15 degrees. Volume errors
 /// are relative to the hull's total volume.
-pub fn against_stl(hull: &Hull, path: &Path, tolerance: (f64, f64)) -> Result<Report> {
-    let tris = stl::read(path)?;
+pub fn against_mesh(hull: &Hull, mesh: &MeshBody, tolerance: (f64, f64)) -> Report {
     let rb = hull.bounding_radius();
     let mut poses = Vec::new();
     for i in 0..13 {
@@ -196,15 +230,19 @@ pub fn against_stl(hull: &Hull, path: &Path, tolerance: (f64, f64)) -> Result<Re
                 line: 0,
                 z0,
                 theta_deg: deg,
-                reference: stl::mesh_submerged(&tris, z0, th),
-                quadrature: submerged(hull, z0, th),
+                reference: mesh.submerged(z0, th),
+                computed: hull.submerged(z0, th),
             });
         }
     }
-    Ok(Report {
-        what: format!("mesh {} ({} facets)", path.display(), tris.len()),
+    Report {
+        what: format!(
+            "mesh {} ({} facets) against the quadrature of hull {}",
+            mesh.source.file, mesh.source.facets, hull.name
+        ),
+        computed_name: "quad".into(),
         poses,
         volume_scale: Some(total_volume(hull)),
         tolerance,
-    })
+    }
 }

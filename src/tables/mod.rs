@@ -3,6 +3,7 @@
 //! [`hydrosim::hydrostatics`], so the simulator can call it at every step.
 
 pub mod crosscheck;
+pub mod mesh;
 pub mod stl;
 
 use crate::error::{Error, Result};
@@ -67,17 +68,9 @@ pub fn write_table(t: &BuoyancyTable, json: &Path, csv: Option<&Path>) -> Result
     Ok(())
 }
 
-/// Read a table written by [`write_table`].
+/// Read a table written by [`write_table`] or by a mesh's [`mesh::table::MeshTable::write`]
+/// (its `-upright.json`).
 pub fn read_table(path: &Path) -> Result<BuoyancyTable> {
     let text = crate::error::read_text(path)?;
-    let t: BuoyancyTable = serde_json::from_str(&text)
-        .map_err(|e| Error::format(path, Some(e.line()), e.to_string()))?;
-    if t.schema != hydrosim::table::TABLE_SCHEMA || t.volume.len() != t.z0.n * t.theta_deg.n {
-        return Err(Error::format(
-            path,
-            None,
-            "not a buoyancy table of the expected schema and size",
-        ));
-    }
-    Ok(t)
+    BuoyancyTable::from_json(&text).map_err(|e| Error::format(path, None, e))
 }

@@ -1,34 +1,59 @@
-//! STL meshes (ASCII and binary, as CAD tools export them) and an independent hydrostatics
-//! of a mesh: clip every facet by the waterplane and apply the divergence theorem.
-//!
-//! With the world z axis down and the free surface at z = 0, the fields `F = (0, 0, z)`,
-//! `(0, 0, x z)`, `(0, 0, y z)` and `(0, 0, z^2 / 2)` have divergences 1, x, y and z and
-//! vanish on the waterplane, so the wet volume and its first moments are surface integrals
-//! over the clipped facets alone: `V = sum int z n_z dA` and so on, with no lid to build.
-//! The integrands are quadratic on a flat facet, so the edge-midpoint rule is exact.
+//! STL meshes (ASCII and binary, as CAD tools export them): reading with each facet's place
+//! in the file, writing, and the mesh of an axisymmetric hull. Their hydrostatics are in
+//! [`super::mesh`].
 
 use crate::error::{Error, Result};
 use hydrosim::hull::Hull;
-use hydrosim::hydrostatics::Buoyancy;
 use std::path::Path;
 
 /// A triangle, vertices in m.
 pub type Tri = [[f64; 3]; 3];
 
+/// The facets of an STL file, with where each one is in the file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Facets {
+    /// The triangles, vertices in m.
+    pub tris: Vec<Tri>,
+    /// For an ASCII file, the 1-based line where each facet starts; empty for binary.
+    pub lines: Vec<usize>,
+}
+
+impl Facets {
+    /// Where facet `f` (1-based) is: its line in an ASCII file, its byte offset in a binary.
+    pub fn locate(&self, f: usize) -> String {
+        match self.lines.get(f.wrapping_sub(1)) {
+            Some(l) => format!("line {l}"),
+            None => format!("bytes {} to {}", 84 + 50 * (f - 1), 84 + 50 * f),
+        }
+    }
+    /// The line of facet `f` (1-based) in an ASCII file.
+    pub fn line(&self, f: usize) -> Option<usize> {
+        self.lines.get(f.wrapping_sub(1)).copied()
+    }
+}
+
 /// Read an STL file: binary when its size is `84 + 50 n` for the facet count `n` in its
 /// header, otherwise ASCII (`solid` ... `facet normal` ... `vertex x y z` ... `endsolid`).
 pub fn read(path: &Path) -> Result<Vec<Tri>> {
+    Ok(read_facets(path)?.tris)
+}
+
+/// Read an STL file (see [`read`]) with each facet's place in the file.
+pub fn read_facets(path: &Path) -> Result<Facets> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
     parse(&bytes, path)
 }
 
 /// Parse STL bytes (see [`read`]).
-pub fn parse(bytes: &[u8], path: &Path) -> Result<Vec<Tri>> {
+pub fn parse(bytes: &[u8], path: &Path) -> Result<Facets> {
     if bytes.is_empty() {
         return Err(Error::new(path, None, crate::error::ErrorKind::Empty));
     }
     if let Some(tris) = parse_binary(bytes, path)? {
-        return Ok(tris);
+        return Ok(Facets {
+            tris,
+            lines: Vec::new(),
+        });
     }
     parse_ascii(bytes, path)
 }
@@ -71,17 +96,23 @@ fn parse_binary(bytes: &[u8], path: &Path) -> Result<Option<Vec<Tri>>> {
 }
 
 /// An ASCII STL: `solid`, facets of `outer loop` with three `vertex x y z`.
-fn parse_ascii(bytes: &[u8], path: &Path) -> Result<Vec<Tri>> {
+fn parse_ascii(bytes: &[u8], path: &Path) -> Result<Facets> {
     let text = crate::error::text_from_bytes(bytes, path)?;
     let mut out = Vec::new();
+    let mut lines = Vec::new();
     let mut verts: Vec<[f64; 3]> = Vec::new();
     let mut saw_solid = false;
+    let mut start = 0;
     for (i, line) in text.lines().enumerate() {
         let ln = i + 1;
         let mut tok = line.split_whitespace();
         match tok.next() {
             Some("solid") => saw_solid = true,
+            Some("facet") => start = ln,
             Some("vertex") => {
+                if verts.is_empty() && start == 0 {
+                    start = ln;
+                }
                 let mut v = [0.0; 3];
                 for c in &mut v {
                     let Some(t) = tok.next() else {
@@ -100,9 +131,11 @@ fn parse_ascii(bytes: &[u8], path: &Path) -> Result<Vec<Tri>> {
                     ));
                 }
                 out.push([verts[0], verts[1], verts[2]]);
+                lines.push(start);
+                start = 0;
                 verts.clear();
             }
-            Some("facet") | Some("outer") | Some("endfacet") | Some("endsolid") | None => {}
+            Some("outer") | Some("endfacet") | Some("endsolid") | None => {}
             Some(other) => {
                 return Err(Error::format(
                     path,
@@ -122,7 +155,7 @@ fn parse_ascii(bytes: &[u8], path: &Path) -> Result<Vec<Tri>> {
             "not an STL file: no 'solid' with facets, and the size does not fit a binary STL",
         ));
     }
-    Ok(out)
+    Ok(Facets { tris: out, lines })
 }
 
 /// Write a binary STL (atomically).
@@ -147,13 +180,7 @@ pub fn write_binary(tris: &[Tri], path: &Path, header: &str) -> Result<()> {
     crate::io::write_atomic(path, &b)
 }
 
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    hydrosim::frame::cross(a, b)
-}
+use super::mesh::{cross, sub};
 
 fn normal(t: &Tri) -> [f64; 3] {
     let n = cross(sub(t[1], t[0]), sub(t[2], t[0]));
@@ -169,12 +196,15 @@ fn normal(t: &Tri) -> [f64; 3] {
 /// the axis, `n_along` rings per curved piece (cones and cylinders need one), flat end caps.
 pub fn mesh_hull(hull: &Hull, n_around: usize, n_along: usize) -> Vec<Tri> {
     let mut rings: Vec<(f64, f64)> = Vec::new();
+    // A radius rounding leaves a hair above zero at a closed tip is zero: no sliver facets.
+    let tip = 1e-6 * hull.bounding_radius();
     for p in &hull.pieces {
         let (x0, x1) = p.span();
         let n = if p.is_affine() { 1 } else { n_along.max(1) };
         for k in 0..=n {
             let x = x0 + (x1 - x0) * k as f64 / n as f64;
             let r = p.radius(x);
+            let r = if r < tip { 0.0 } else { r };
             if rings
                 .last()
                 .is_none_or(|l| (l.0 - x).abs() > 1e-15 || (l.1 - r).abs() > 1e-15)
@@ -183,8 +213,9 @@ pub fn mesh_hull(hull: &Hull, n_around: usize, n_along: usize) -> Vec<Tri> {
             }
         }
     }
+    // Angle k = n_around is angle 0 again, bit for bit, so the mesh closes.
     let pt = |x: f64, r: f64, k: usize| {
-        let a = 2.0 * std::f64::consts::PI * k as f64 / n_around as f64;
+        let a = 2.0 * std::f64::consts::PI * (k % n_around) as f64 / n_around as f64;
         [x, r * a.cos(), r * a.sin()]
     };
     let mut tris = Vec::new();
@@ -220,78 +251,4 @@ pub fn mesh_hull(hull: &Hull, n_around: usize, n_along: usize) -> Vec<Tri> {
         }
     }
     tris
-}
-
-/// Wet volume and centre of buoyancy (body frame) of a closed mesh given in the body frame,
-/// with CO at depth `z0` (m) and pitch `theta` (rad), by clipping and the divergence theorem.
-pub fn mesh_submerged(tris: &[Tri], z0: f64, theta: f64) -> Buoyancy {
-    let (s, c) = theta.sin_cos();
-    // Body to world (NED, origin on the surface above CO): x_w = c x + s z, z_w = z0 - s x + c z.
-    let to_w = |p: [f64; 3]| [c * p[0] + s * p[2], p[1], z0 - s * p[0] + c * p[2]];
-    let (mut v, mut mx, mut my, mut mz) = (0.0, 0.0, 0.0, 0.0);
-    let mut add = |t: [[f64; 3]; 3]| {
-        let n = cross(sub(t[1], t[0]), sub(t[2], t[0])); // 2 * area * unit normal
-        let mids = [
-            [
-                0.5 * (t[0][0] + t[1][0]),
-                0.5 * (t[0][1] + t[1][1]),
-                0.5 * (t[0][2] + t[1][2]),
-            ],
-            [
-                0.5 * (t[1][0] + t[2][0]),
-                0.5 * (t[1][1] + t[2][1]),
-                0.5 * (t[1][2] + t[2][2]),
-            ],
-            [
-                0.5 * (t[2][0] + t[0][0]),
-                0.5 * (t[2][1] + t[0][1]),
-                0.5 * (t[2][2] + t[0][2]),
-            ],
-        ];
-        // int f dA = area/3 sum f(mid) for quadratic f; area * n_z = n[2] / 2.
-        let k = n[2] / 6.0;
-        for m in mids {
-            v += k * m[2];
-            mx += k * m[0] * m[2];
-            my += k * m[1] * m[2];
-            mz += k * 0.5 * m[2] * m[2];
-        }
-    };
-    for t in tris {
-        let w = t.map(to_w);
-        let wet: Vec<bool> = w.iter().map(|p| p[2] > 0.0).collect();
-        let nwet = wet.iter().filter(|&&b| b).count();
-        match nwet {
-            0 => {}
-            3 => add(w),
-            _ => {
-                // Walk the polygon and keep the wet part (Sutherland-Hodgman on z >= 0).
-                let mut poly: Vec<[f64; 3]> = Vec::with_capacity(4);
-                for i in 0..3 {
-                    let (p, q) = (w[i], w[(i + 1) % 3]);
-                    if wet[i] {
-                        poly.push(p);
-                    }
-                    if wet[i] != wet[(i + 1) % 3] {
-                        let tt = p[2] / (p[2] - q[2]);
-                        poly.push([p[0] + tt * (q[0] - p[0]), p[1] + tt * (q[1] - p[1]), 0.0]);
-                    }
-                }
-                for k in 1..poly.len().saturating_sub(1) {
-                    add([poly[0], poly[k], poly[k + 1]]);
-                }
-            }
-        }
-    }
-    if v <= 0.0 {
-        return Buoyancy::default();
-    }
-    // Centroid in world coordinates, then back to the body frame.
-    let cw = [mx / v, my / v, mz / v];
-    let d = [cw[0], cw[1], cw[2] - z0];
-    Buoyancy {
-        volume: v,
-        xb: c * d[0] - s * d[2],
-        zb: s * d[0] + c * d[2],
-    }
 }

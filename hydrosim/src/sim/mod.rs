@@ -38,6 +38,9 @@ pub enum SimError {
     /// The scenario needs a coefficient file and none was given or it could not be used.
     #[error("coefficients: {0}")]
     Coefficients(String),
+    /// The buoyancy table cannot serve the simulation.
+    #[error("buoyancy table: {0}")]
+    BuoyancyTable(String),
     /// The mass matrix became singular.
     #[error("singular mass matrix at t = {0} s")]
     Singular(f64),
@@ -114,8 +117,19 @@ pub struct Forces {
 
 impl Model {
     /// Build the model of a scenario; `coefficients` is the loaded file when the scenario
-    /// uses CFD damping.
+    /// uses CFD damping. A scenario that names a `buoyancy_table` needs [`Model::with_table`].
     pub fn new(s: &Scenario, coefficients: Option<CoefficientFile>) -> Result<Self, SimError> {
+        Self::with_table(s, coefficients, None)
+    }
+
+    /// Build the model with a loaded buoyancy table (the scenario's `buoyancy_table`) for
+    /// `restoring = "table"`; without one the table is made from the robot's hull. The table
+    /// must span pitch -90 to 90 degrees: the simulator looks up every attitude.
+    pub fn with_table(
+        s: &Scenario,
+        coefficients: Option<CoefficientFile>,
+        table: Option<BuoyancyTable>,
+    ) -> Result<Self, SimError> {
         let (damping, added_mass) = match s.damping {
             DampingChoice::Cfd => {
                 let c = coefficients.ok_or_else(|| {
@@ -136,8 +150,24 @@ impl Model {
                 (Damping::Analytic(m), am)
             }
         };
-        let restoring = match s.restoring {
-            RestoringChoice::Table => {
+        let restoring = match (s.restoring, table) {
+            (RestoringChoice::Table, Some(t)) => {
+                let th = t.theta_deg;
+                if th.start > -90.0 + 1e-9 || th.end() < 90.0 - 1e-9 {
+                    return Err(SimError::BuoyancyTable(format!(
+                        "it spans pitch {} to {} deg: expected -90 to 90",
+                        th.start,
+                        th.end()
+                    )));
+                }
+                Restoring::Table(Box::new(t))
+            }
+            (RestoringChoice::Table, None) => {
+                if let Some(f) = &s.buoyancy_table {
+                    return Err(SimError::BuoyancyTable(format!(
+                        "the scenario names {f}: load it and build the model with Model::with_table"
+                    )));
+                }
                 let rb = (s.robot.hull.bounding_radius() * 1000.0).ceil() / 1000.0;
                 Restoring::Table(Box::new(BuoyancyTable::compute(
                     &s.robot.hull,
@@ -145,8 +175,8 @@ impl Model {
                     GridAxis::new(-90.0, 90.0, 1.0),
                 )))
             }
-            RestoringChoice::Quadrature => Restoring::Quadrature,
-            RestoringChoice::None => Restoring::None,
+            (RestoringChoice::Quadrature, _) => Restoring::Quadrature,
+            (RestoringChoice::None, _) => Restoring::None,
         };
         Ok(Model {
             robot: s.robot.clone(),

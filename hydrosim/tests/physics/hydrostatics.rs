@@ -400,3 +400,94 @@ fn wetted_surfaces_match_closed_forms() {
         h.wetted_surface()
     );
 }
+
+/// The DARPA SUBOFF bare hull (DTRC model 5470), radius in ft at station `x` ft from the
+/// nose: the bow, parallel middle body, afterbody and afterbody-cap equations of Groves,
+/// Huang and Chang, "Geometric characteristics of DARPA SUBOFF models", DTRC/SHD-1298-01
+/// (1989), Table 1 (transcribed from the report's own offsets program).
+fn suboff_radius_ft(x: f64) -> f64 {
+    const RMAX: f64 = 5.0 / 6.0;
+    if x <= 3.333333 {
+        let a = 0.3 * x - 1.0;
+        let p = 1.126395101 * x * a.powi(4) + 0.442874707 * x * x * a.powi(3) + 1.0
+            - a.powi(4) * (1.2 * x + 1.0);
+        RMAX * p.max(0.0).powf(1.0 / 2.1)
+    } else if x <= 10.645833 {
+        RMAX
+    } else if x <= 13.979167 {
+        let (rh, k0, k1) = (0.1175, 10.0, 44.6244);
+        let xi: f64 = (13.979167 - x) / 3.333333;
+        let p = rh * rh
+            + rh * k0 * xi.powi(2)
+            + (20.0 - 20.0 * rh * rh - 4.0 * rh * k0 - k1 / 3.0) * xi.powi(3)
+            + (-45.0 + 45.0 * rh * rh + 6.0 * rh * k0 + k1) * xi.powi(4)
+            + (36.0 - 36.0 * rh * rh - 4.0 * rh * k0 - k1) * xi.powi(5)
+            + (-10.0 + 10.0 * rh * rh + rh * k0 + k1 / 3.0) * xi.powi(6);
+        RMAX * p.max(0.0).sqrt()
+    } else {
+        let u = 3.2 * x - 44.733333;
+        0.1175 * RMAX * (1.0 - u * u).max(0.0).sqrt()
+    }
+}
+
+#[test]
+fn the_darpa_suboff_bare_hull_as_offsets_has_its_published_wetted_surface() {
+    // Offsets as the report's program prints them: every 0.01 ft over the first 0.5 ft and
+    // over the cap, every 0.1 ft between (plus the section ends), nose forward in body x.
+    const FT: f64 = 0.3048;
+    let (len_ft, x_cap) = (14.291667, 13.979167);
+    let mut st: Vec<f64> = (0..50).map(|k| 0.01 * k as f64).collect();
+    st.extend((5..140).map(|k| 0.1 * k as f64));
+    st.extend([3.333333, 10.645833, x_cap]);
+    st.extend((0..32).map(|k| x_cap + 0.01 * k as f64));
+    st.push(len_ft);
+    st.sort_by(f64::total_cmp);
+    st.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    let mid = 0.5 * len_ft * FT;
+    let x: Vec<f64> = st.iter().rev().map(|s| mid - s * FT).collect();
+    let r: Vec<f64> = st.iter().rev().map(|&s| suboff_radius_ft(s) * FT).collect();
+    let hull = Hull {
+        name: "suboff-aff1".into(),
+        pieces: vec![Piece::Offsets { x, r, file: None }],
+    };
+    // Published: L = 4.356 m, D = 0.508 m (Groves et al. 1989), and the wetted surface
+    // S = 5.988 m^2 by which the towing-tank resistance is made a coefficient (Liu and
+    // Huang, "Summary of DARPA Suboff experimental program data", CRDKNSWC/HD-1298-11,
+    // 1998). 4 significant figures: within half a unit of the last, 0.0005 m^2.
+    let s = hull.wetted_surface();
+    println!("SUBOFF bare hull from {} offsets: S = {s:.5} m^2", st.len());
+    assert!((s - 5.988).abs() <= 0.0005, "{s}");
+    // The volume and centre of buoyancy against an independent integration of the
+    // equations themselves (20-point Gauss on 4,000 cells, the bow cell refined).
+    let n = 4000;
+    let (mut v, mut m) = (0.0, 0.0);
+    let gl = hydrosim::quadrature::gauss_legendre(20);
+    for c in 0..n {
+        let (a, b) = (
+            len_ft * c as f64 / n as f64,
+            len_ft * (c + 1) as f64 / n as f64,
+        );
+        for (t, w) in &gl {
+            // r ~ x^(1/2.1) at the nose: x = a + (b - a) u^3 smooths it in the first cell.
+            let (xs, jac) = if c == 0 {
+                let u = 0.5 * (t + 1.0);
+                (a + (b - a) * u.powi(3), 1.5 * (b - a) * u * u)
+            } else {
+                (0.5 * (a + b) + 0.5 * (b - a) * t, 0.5 * (b - a))
+            };
+            let area = PI * (suboff_radius_ft(xs) * FT).powi(2);
+            v += w * jac * FT * area;
+            m += w * jac * FT * area * (mid - xs * FT);
+        }
+    }
+    let vol = total_volume(&hull);
+    let full = submerged(&hull, 10.0, 0.0);
+    println!(
+        "volume {vol:.6} m^3 (equations {v:.6}), x_B {:.5} m (equations {:.5})",
+        full.xb,
+        m / v
+    );
+    assert!(rel(vol, v) < 2e-5, "{vol} vs {v}");
+    assert!((full.xb - m / v).abs() < 1e-4, "{} vs {}", full.xb, m / v);
+    assert!(full.zb.abs() < 1e-12);
+}

@@ -1,0 +1,218 @@
+//! Mesh tables from the command line: a broken mesh refused, a sound one tabulated, its
+//! equilibrium and cross-check against CAD, and the simulator on its table.
+
+use crate::mesh::{appended, reversed};
+use crate::write;
+use hydrofit::tables::mesh::table::MeshTable;
+use hydrofit::tables::mesh::{clip, Mesh, Pose};
+use hydrofit::tables::stl::{self, Tri};
+use hydrosim::hull::Hull;
+use hydrosim::table::{BuoyancyTable, GridAxis};
+use std::process::Command;
+
+fn ascii_stl(tris: &[Tri]) -> String {
+    let mut s = String::from("solid test\n");
+    for t in tris {
+        s.push_str(" facet normal 0 0 0\n  outer loop\n");
+        for v in t {
+            s.push_str(&format!("   vertex {:e} {:e} {:e}\n", v[0], v[1], v[2]));
+        }
+        s.push_str("  endloop\n endfacet\n");
+    }
+    s.push_str("endsolid test\n");
+    s
+}
+
+fn hydrofit(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_hydrofit"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn the_cli_refuses_a_broken_mesh_with_file_facet_and_line_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut flipped = appended();
+    flipped[16] = reversed(flipped[16]);
+    let bad = write(dir.path(), "bad.stl", &ascii_stl(&flipped));
+    let out = dir.path().join("t.json");
+    let o = hydrofit(&[
+        "buoyancy",
+        "--stl",
+        bad.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success());
+    // Facet 17 starts on line 2 + 7 * 16 = 114.
+    assert!(
+        err.contains("bad.stl") && err.contains("facet 17") && err.contains("114"),
+        "{err}"
+    );
+    assert!(!out.exists() && !dir.path().join("t.csv").exists());
+}
+
+#[test]
+fn the_cli_tabulates_a_mesh_finds_its_equilibrium_and_crosschecks_it_against_cad() {
+    let dir = tempfile::tempdir().unwrap();
+    let tris = appended();
+    let p = dir.path().join("robot.stl");
+    stl::write_binary(&tris, &p, "test").unwrap();
+    let out = dir.path().join("t.json");
+    let o = hydrofit(&[
+        "buoyancy",
+        "--stl",
+        p.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--heel-deg",
+        "-30",
+        "30",
+        "15",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let t: MeshTable = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!((t.theta_deg.n, t.heel_deg.n), (181, 5));
+    assert_eq!(
+        t.mesh.sha256,
+        hydrofit::batch::sha256_hex(&std::fs::read(&p).unwrap())
+    );
+    let up = hydrofit::tables::read_table(&dir.path().join("t-upright.json")).unwrap();
+    assert!(up.hull.is_none() && up.mesh.is_some());
+    // The binary file holds f32 corners: compare with clipping of the mesh as read back.
+    let m = Mesh::from_triangles(&stl::read(&p).unwrap());
+    let (i, j, k) = (t.z0.n / 2 + 17, 100, 3);
+    let idx = (i * t.theta_deg.n + j) * t.heel_deg.n + k;
+    let c = clip::submerged(
+        &m,
+        Pose {
+            z0: t.z0.at(i),
+            theta: t.theta_deg.at(j).to_radians(),
+            phi: t.heel_deg.at(k).to_radians(),
+        },
+    );
+    assert!((t.volume[idx] - c.volume).abs() < 1e-12 && (t.yb[idx] - c.centre[1]).abs() < 1e-12);
+
+    let o = hydrofit(&["equilibrium", "--stl", p.to_str().unwrap(), "--mass", "8.5"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success() && text.contains("floats with CO"),
+        "{text}"
+    );
+
+    // CAD poses written from clipping the mesh (to 9 digits): the mesh passes against them.
+    let mut cad = String::from("z0_m,theta_deg,volume_m3,xb_m,zb_m\n");
+    for (z0, deg) in [(0.0, 0.0), (0.02, 5.0), (-0.03, -10.0)] {
+        let b = clip::submerged(
+            &m,
+            Pose {
+                z0,
+                theta: f64::to_radians(deg),
+                phi: 0.0,
+            },
+        );
+        cad.push_str(&format!(
+            "{z0},{deg},{:.9e},{:.9e},{:.9e}\n",
+            b.volume, b.centre[0], b.centre[2]
+        ));
+    }
+    let c = write(dir.path(), "cad.csv", &cad);
+    let o = hydrofit(&[
+        "crosscheck",
+        "--stl",
+        p.to_str().unwrap(),
+        "--cad",
+        c.to_str().unwrap(),
+        "-o",
+        dir.path().join("x.csv").to_str().unwrap(),
+        "--tol-volume",
+        "1e-6",
+        "--tol-position",
+        "1e-6",
+    ]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success() && text.contains("pass"), "{text}");
+}
+
+#[test]
+fn the_simulator_floats_the_robot_on_its_mesh_table_as_on_its_hull_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("robot.stl");
+    stl::write_binary(&stl::mesh_hull(&Hull::default(), 256, 1), &p, "test").unwrap();
+    let table = dir.path().join("robot.json");
+    let o = hydrofit(&[
+        "buoyancy",
+        "--stl",
+        p.to_str().unwrap(),
+        "-o",
+        table.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let scenario = |extra: &str| {
+        format!(
+            "name = \"float\"\nduration_s = 200.0\ndamping = \"analytic\"\nrestoring = \"table\"\n{extra}\n[initial]\nposition_m = [0.0, 0.0, 0.0]\n"
+        )
+    };
+    let end_depth = |name: &str, text: &str| {
+        let s = write(dir.path(), name, text);
+        let out = dir.path().join(format!("{name}.csv"));
+        let o = hydrofit(&["simulate", s.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let csv = std::fs::read_to_string(&out).unwrap();
+        let last = csv
+            .lines()
+            .last()
+            .unwrap()
+            .split(',')
+            .nth(3)
+            .unwrap()
+            .to_string();
+        last.parse::<f64>().unwrap()
+    };
+    let on_mesh = end_depth(
+        "mesh.toml",
+        &scenario("buoyancy_table = \"robot-upright.json\""),
+    );
+    let on_hull = end_depth("hull.toml", &scenario(""));
+    // The 256-gon displaces 1e-4 less than the circle: the float sits deeper by about
+    // 1e-4 V / A_wp = 1.8e-6 m^3 / 0.165 m^2 = 1.1e-5 m.
+    println!("float: {on_mesh} m on the mesh table, {on_hull} m on the hull table");
+    assert!((on_mesh - on_hull).abs() < 3e-5, "{on_mesh} vs {on_hull}");
+    assert!(on_mesh > on_hull, "{on_mesh} vs {on_hull}");
+    // A table that does not span the attitudes is refused.
+    let t: BuoyancyTable =
+        hydrofit::tables::read_table(&dir.path().join("robot-upright.json")).unwrap();
+    // Its pitch 0 to 90 half (columns 90 to 180 of 181).
+    let half = |v: &[f64]| -> Vec<f64> {
+        (0..t.z0.n)
+            .flat_map(|i| (90..181).map(move |j| i * 181 + j))
+            .map(|k| v[k])
+            .collect()
+    };
+    let cut = BuoyancyTable {
+        theta_deg: GridAxis::new(0.0, 90.0, 1.0),
+        volume: half(&t.volume),
+        xb: half(&t.xb),
+        zb: half(&t.zb),
+        ..t.clone()
+    };
+    hydrofit::tables::write_table(&cut, &dir.path().join("half.json"), None).unwrap();
+    let s = write(
+        dir.path(),
+        "half.toml",
+        &scenario("buoyancy_table = \"half.json\""),
+    );
+    let o = hydrofit(&[
+        "simulate",
+        s.to_str().unwrap(),
+        "-o",
+        dir.path().join("h.csv").to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("expected -90 to 90"),
+        "{err}"
+    );
+}
