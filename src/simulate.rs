@@ -13,7 +13,9 @@ use std::path::Path;
 /// relative to the file).
 pub fn load(path: &Path) -> Result<(Scenario, Model)> {
     let text = crate::error::read_text(path)?;
-    let s = Scenario::from_toml(&text).map_err(|e| Error::format(path, e.line, e.message))?;
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let s =
+        Scenario::from_toml_in(&text, dir).map_err(|e| Error::format(path, e.line, e.message))?;
     let coef = match (&s.damping, &s.coefficients) {
         (DampingChoice::Cfd, Some(c)) => {
             let p = path.parent().unwrap_or(Path::new(".")).join(c);

@@ -216,3 +216,46 @@ fn the_simulator_floats_the_robot_on_its_mesh_table_as_on_its_hull_table() {
         "{err}"
     );
 }
+
+#[test]
+fn a_scenario_hull_reads_its_offsets_file_beside_the_scenario() {
+    let dir = tempfile::tempdir().unwrap();
+    // The report's cylinder as offsets (flat ends: a step to zero is not an offsets
+    // profile, so the ends are the stations' radii and the mesh closes them flat).
+    write(
+        dir.path(),
+        "hull.csv",
+        "x_m,r_m\n-0.6,0.06875\n0,0.06875\n0.6,0.06875\n",
+    );
+    let scenario = |hull: &str| {
+        format!(
+            "name = \"float\"\nduration_s = 200.0\ndamping = \"analytic\"\nrestoring = \"table\"\n[initial]\nposition_m = [0.0, 0.0, 0.0]\n{hull}"
+        )
+    };
+    let run = |name: &str, text: &str| {
+        let s = write(dir.path(), name, text);
+        let out = dir.path().join(format!("{name}.csv"));
+        hydrofit(&["simulate", s.to_str().unwrap(), "-o", out.to_str().unwrap()])
+    };
+    let depth = |o: std::process::Output, name: &str| {
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let csv = std::fs::read_to_string(dir.path().join(format!("{name}.csv"))).unwrap();
+        let last = csv
+            .lines()
+            .last()
+            .unwrap()
+            .split(',')
+            .nth(3)
+            .unwrap()
+            .to_string();
+        last.parse::<f64>().unwrap()
+    };
+    let offsets = "[robot.hull]\nname = \"cyl-offsets\"\n[[robot.hull.piece]]\nkind = \"offsets\"\nfile = \"hull.csv\"\n";
+    let a = depth(run("offsets.toml", &scenario(offsets)), "offsets.toml");
+    let b = depth(run("plain.toml", &scenario("")), "plain.toml");
+    assert!((a - b).abs() < 1e-9, "{a} vs {b}");
+    let missing = offsets.replace("hull.csv", "nope.csv");
+    let o = run("missing.toml", &scenario(&missing));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && err.contains("nope.csv"), "{err}");
+}

@@ -221,8 +221,15 @@ impl Hull {
     pub fn read(path: &std::path::Path) -> Result<Self, HullError> {
         let text = std::fs::read_to_string(path).map_err(|e| HullError(e.to_string()))?;
         let mut h: Hull = toml::from_str(&text).map_err(|e| HullError(e.to_string()))?;
-        let dir = path.parent().unwrap_or(std::path::Path::new("."));
-        for p in &mut h.pieces {
+        h.read_offsets_files(path.parent().unwrap_or(std::path::Path::new(".")))?;
+        h.validate()?;
+        Ok(h)
+    }
+
+    /// Read the offsets of every piece that names a `file`, relative to `dir` (the folder of
+    /// the file the hull was given in: a hull TOML, or a scenario).
+    pub fn read_offsets_files(&mut self, dir: &std::path::Path) -> Result<(), HullError> {
+        for p in &mut self.pieces {
             if let Piece::Offsets {
                 x,
                 r,
@@ -237,8 +244,7 @@ impl Hull {
                 (*x, *r) = read_offsets_csv(&dir.join(f.as_str()))?;
             }
         }
-        h.validate()?;
-        Ok(h)
+        Ok(())
     }
 
     /// Parse a hull TOML (`name = ...` and `[[piece]]` tables) and validate it.

@@ -8,6 +8,11 @@
 //! coefficients = "../../coefficients/example.json"   # relative to this file
 //! restoring = "table"              # or "quadrature" (every step), or "none"
 //! buoyancy_table = "robot-upright.json"   # optional: a table file (a mesh's), else the hull's
+//! [robot.hull]                     # optional: the hull (default the report's cylinder);
+//! name = "faired"                  # offsets `file`s are read beside the scenario
+//! [[robot.hull.piece]]
+//! kind = "offsets"
+//! file = "faired.csv"
 //! integrator = "rk4"               # or "dp45"
 //! [initial]
 //! position_m = [0.0, 0.0, 0.057]   # NED position of CO, z down
@@ -231,16 +236,33 @@ impl From<&str> for ScenarioError {
 }
 
 impl Scenario {
-    /// Parse a scenario TOML and check it.
+    /// Parse a scenario TOML and check it. A hull offsets piece that names a `file` needs
+    /// [`Scenario::from_toml_in`].
     pub fn from_toml(text: &str) -> Result<Self, ScenarioError> {
-        let s: Scenario = toml::from_str(text).map_err(|e| ScenarioError {
+        let s = Self::parse(text)?;
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// Parse a scenario TOML given in folder `dir`: the robot's hull offsets files are read
+    /// relative to it; then check it.
+    pub fn from_toml_in(text: &str, dir: &std::path::Path) -> Result<Self, ScenarioError> {
+        let mut s = Self::parse(text)?;
+        s.robot
+            .hull
+            .read_offsets_files(dir)
+            .map_err(|e| ScenarioError::new(format!("robot.hull: {}", e.0)))?;
+        s.validate()?;
+        Ok(s)
+    }
+
+    fn parse(text: &str) -> Result<Self, ScenarioError> {
+        toml::from_str(text).map_err(|e| ScenarioError {
             line: e
                 .span()
                 .map(|sp| text[..sp.start.min(text.len())].matches('\n').count() + 1),
             message: e.message().to_string(),
-        })?;
-        s.validate()?;
-        Ok(s)
+        })
     }
 
     /// Check ranges.
