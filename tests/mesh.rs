@@ -346,3 +346,15 @@ fn the_mesh_equilibrium_matches_the_quadrature_within_the_faceting() {
         assert!((v - mass / 1025.0).abs() < 1e-12, "{v}");
     }
 }
+
+#[test]
+fn meshes_of_extreme_size_are_checked_without_overflow() {
+    // Two unit cubes 1e6 m apart: sound (the grid of the crossing test stays sparse).
+    let mut t = cuboid([0.0; 3], [1.0; 3]);
+    t.extend(cuboid([1e6, 0.0, 0.0], [1e6 + 1.0, 1.0, 1.0]));
+    let s = check(&Mesh::from_triangles(&t)).unwrap();
+    assert_eq!(s.facets, 24);
+    // A cube 2e300 m across: its area overflows, and it is refused rather than trusted.
+    let huge = cuboid([-1e300; 3], [1e300; 3]);
+    assert!(check(&Mesh::from_triangles(&huge)).is_err());
+}

@@ -14,6 +14,24 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(400))]
 
     #[test]
+    fn random_stl_bytes_and_meshes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..400)) {
+        if let Ok(f) = hydrofit::tables::stl::parse(&bytes, Path::new("x.stl")) {
+            let _ = hydrofit::tables::mesh::check(&hydrofit::tables::mesh::Mesh::from_triangles(&f.tris));
+        }
+    }
+
+    #[test]
+    fn arbitrary_triangle_soups_are_checked_without_panic(
+        tris in proptest::collection::vec(
+            proptest::array::uniform3(proptest::array::uniform3(
+                prop_oneof![-1e300f64..1e300, -2.0f64..2.0, Just(0.0), Just(1.0)])),
+            0..24),
+    ) {
+        let m = hydrofit::tables::mesh::Mesh::from_triangles(&tris);
+        let _ = hydrofit::tables::mesh::check(&m);
+    }
+
+    #[test]
     fn random_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..400)) {
         let _ = fluent::parse_bytes(&bytes, Path::new("x"));
     }

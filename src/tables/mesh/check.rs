@@ -267,7 +267,8 @@ fn self_intersection(mesh: &Mesh) -> Result<(), MeshDefect> {
         })
         .collect();
     let cells = |cell: f64| -> Vec<([i64; 3], [i64; 3])> {
-        let c = |v: f64, k: usize| ((v - lo[k]) / cell).floor() as i64;
+        // Clamped so that spans and products of spans stay exact in i64 and f64.
+        let c = |v: f64, k: usize| ((v - lo[k]) / cell).floor().clamp(-1e15, 1e15) as i64;
         extent
             .iter()
             .map(|(a, b)| {
@@ -284,7 +285,11 @@ fn self_intersection(mesh: &Mesh) -> Result<(), MeshDefect> {
     let mut boxes = cells(cell);
     let entries = |b: &[([i64; 3], [i64; 3])]| -> f64 {
         b.iter()
-            .map(|(a, b)| (0..3).map(|k| (b[k] - a[k] + 1) as f64).product::<f64>())
+            .map(|(a, b)| {
+                (0..3)
+                    .map(|k| b[k] as f64 - a[k] as f64 + 1.0)
+                    .product::<f64>()
+            })
             .sum()
     };
     while entries(&boxes) > 16.0 * nf as f64 + 1024.0 {
