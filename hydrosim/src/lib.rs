@@ -27,12 +27,14 @@
 
 pub mod added_mass;
 pub mod analytic;
+pub mod autopilot;
 pub mod coefficients;
 pub mod dynamics;
 pub mod frame;
 pub mod hull;
 pub mod hydrostatics;
 pub mod integrate;
+pub mod lift;
 pub mod linalg;
 pub mod panel;
 pub mod pchip;

@@ -14,16 +14,20 @@
 //! kind = "offsets"
 //! file = "faired.csv"
 //! integrator = "rk4"               # or "dp45"
+//! [lift]                           # optional: body_lift, rudder_effective_angle (true), ...
 //! [initial]
 //! position_m = [0.0, 0.0, 0.057]   # NED position of CO, z down
 //! euler_deg = [0.0, 0.0, 0.0]      # roll, pitch (nose up +), yaw
 //! [[event]]
 //! t_s = 0.0
-//! action = "actuator_out"          # actuator_in, water_in, water_out, hold, rudder, thrust
+//! action = "actuator_out"          # actuator_in, water_in, water_out, hold, rudder, thrust,
+//!                                  # heading, depth, pitch (autopilots; [autopilot] gains)
 //! ```
 
 use crate::added_mass::AddedMassSettings;
 use crate::analytic::DragModel;
+use crate::autopilot::AutopilotSettings;
+use crate::lift::LiftSettings;
 use crate::robot::Robot;
 use serde::{Deserialize, Serialize};
 
@@ -81,6 +85,15 @@ pub enum Action {
     Rudder,
     /// Set the thrust to `value` (N; the robot's default thrust when absent).
     Thrust,
+    /// Engage the heading autopilot on heading `value` (degrees, 0 north, 90 east); a
+    /// `rudder` event hands the rudder back.
+    Heading,
+    /// Engage the depth hold on the pump at depth `value` (m of CO, positive down); a
+    /// `water_in`, `water_out` or `hold` event hands the pump back.
+    Depth,
+    /// Engage the pitch hold on the battery at pitch `value` (degrees, nose up positive); an
+    /// `actuator_in`, `actuator_out` or `hold` event hands the battery back.
+    Pitch,
 }
 
 /// A timed event.
@@ -160,6 +173,11 @@ pub struct Scenario {
     /// How the added mass is computed with `damping = "analytic"` (default the panel method
     /// on the robot's hull); with `damping = "cfd"` the coefficient file's is used.
     pub added_mass: AddedMassSettings,
+    /// Autopilot gains and design (`heading`, `depth` and `pitch` events engage them).
+    pub autopilot: AutopilotSettings,
+    /// The lift that single-axis runs do not measure: body lift and the rudder at its
+    /// effective angle of attack ([`crate::lift`]; both on by default, analytic values).
+    pub lift: LiftSettings,
     /// Restoring model.
     pub restoring: RestoringChoice,
     /// A buoyancy table file for `restoring = "table"` (written by `hydrofit buoyancy`, for
@@ -194,6 +212,8 @@ impl Default for Scenario {
                 ..DragModel::default()
             },
             added_mass: AddedMassSettings::default(),
+            autopilot: AutopilotSettings::default(),
+            lift: LiftSettings::default(),
             restoring: RestoringChoice::Table,
             buoyancy_table: None,
             robot: Robot::default(),
@@ -283,6 +303,29 @@ impl Scenario {
                     e.t_s, self.duration_s
                 )
                 .into());
+            }
+            let finite = e.value.is_some_and(f64::is_finite);
+            match e.action {
+                Action::Heading | Action::Pitch if !finite => {
+                    return Err(format!(
+                        "{:?} event at {} s needs a value in degrees",
+                        e.action, e.t_s
+                    )
+                    .into())
+                }
+                Action::Depth if !finite || e.value < Some(0.0) => {
+                    return Err(
+                        format!("depth event at {} s needs a depth value >= 0 m", e.t_s).into(),
+                    )
+                }
+                Action::Pitch if e.value.is_some_and(|v| v.abs() >= 90.0) => {
+                    return Err(format!(
+                        "pitch event at {} s needs a value within +-90 degrees",
+                        e.t_s
+                    )
+                    .into())
+                }
+                _ => {}
             }
             if e.action == Action::Rudder {
                 match e.value {

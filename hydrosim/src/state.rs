@@ -4,7 +4,7 @@
 use crate::frame::Vec3;
 
 /// Number of state variables in the integrators' array.
-pub const NSTATE: usize = 16;
+pub const NSTATE: usize = 17;
 
 /// The state of the robot.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -21,11 +21,13 @@ pub struct State {
     pub battery_x_m: f64,
     /// Rudder angle, rad (the report's sign: delta > 0 gives Y_R < 0 ahead).
     pub rudder_rad: f64,
+    /// The heading autopilot's integral of its error, rad s (0 while it is not engaged).
+    pub heading_error_integral: f64,
 }
 
 impl State {
     /// The integrators' array: position (0..3), attitude (3..7), velocity (7..13), ballast
-    /// (13), battery (14), rudder (15).
+    /// (13), battery (14), rudder (15), heading-error integral (16).
     pub fn to_array(&self) -> [f64; NSTATE] {
         let mut y = [0.0; NSTATE];
         y[..3].copy_from_slice(&self.position_m);
@@ -34,6 +36,7 @@ impl State {
         y[13] = self.ballast_kg;
         y[14] = self.battery_x_m;
         y[15] = self.rudder_rad;
+        y[16] = self.heading_error_integral;
         y
     }
 
@@ -46,6 +49,7 @@ impl State {
             ballast_kg: y[13],
             battery_x_m: y[14],
             rudder_rad: y[15],
+            heading_error_integral: y[16],
         }
     }
 
@@ -73,6 +77,7 @@ mod tests {
             ballast_kg: 14.0,
             battery_x_m: 15.0,
             rudder_rad: 16.0,
+            heading_error_integral: 17.0,
         };
         let y = s.to_array();
         assert_eq!(y, std::array::from_fn(|i| (i + 1) as f64));

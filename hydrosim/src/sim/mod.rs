@@ -12,11 +12,16 @@ use crate::dynamics::{self, Mat6};
 use crate::frame::Vec3;
 use crate::hydrostatics::{self, Buoyancy};
 use crate::integrate;
+use crate::lift::Lift;
 use crate::robot::{MassProperties, Robot};
-use crate::scenario::{DampingChoice, RestoringChoice, Scenario};
+use crate::scenario::{Action, DampingChoice, RestoringChoice, Scenario};
 use crate::table::{BuoyancyTable, GridAxis};
 
+mod control;
 mod run;
+pub mod stability;
+
+pub use control::Autopilots;
 
 pub use crate::state::{State, NSTATE};
 pub use run::run;
@@ -79,10 +84,14 @@ pub struct Model {
     pub robot: Robot,
     /// Damping.
     pub damping: Damping,
+    /// Body lift and the rudder at its effective angle (with either damping).
+    pub lift: Lift,
     /// Added mass `M_A`.
     pub added_mass: Mat6,
     /// Restoring.
     pub restoring: Restoring,
+    /// The autopilots (engaged by `heading`, `depth` and `pitch` events).
+    pub autopilot: Autopilots,
 }
 
 /// Actuator rates between events.
@@ -96,6 +105,12 @@ pub struct Commands {
     pub rudder_rad_s: f64,
     /// Thrust, N.
     pub thrust_n: f64,
+    /// Heading the autopilot holds, rad (None: the rudder follows the events).
+    pub heading_rad: Option<f64>,
+    /// Depth of CO the pump holds, m (None: the pump follows the events).
+    pub depth_m: Option<f64>,
+    /// Pitch the battery holds, rad (None: the battery follows the events).
+    pub pitch_rad: Option<f64>,
 }
 
 /// The force terms at a state (body frame about CO).
@@ -178,12 +193,40 @@ impl Model {
             (RestoringChoice::Quadrature, _) => Restoring::Quadrature,
             (RestoringChoice::None, _) => Restoring::None,
         };
-        Ok(Model {
+        let drag = DragModel {
+            density: s.robot.density_kg_m3,
+            ..s.analytic.clone()
+        };
+        let lift = Lift::new(&s.lift, &s.robot, &drag);
+        let mut model = Model {
             robot: s.robot.clone(),
             damping,
+            lift,
             added_mass,
             restoring,
-        })
+            autopilot: Autopilots {
+                settings: s.autopilot.clone(),
+                heading: crate::autopilot::HeadingGains {
+                    kp: 0.0,
+                    ki: 0.0,
+                    kd: 0.0,
+                    servo_time_s: s.autopilot.servo_time_s,
+                },
+                depth: crate::autopilot::DepthGains {
+                    kp: 0.0,
+                    kd: 0.0,
+                    kw: 0.0,
+                },
+            },
+        };
+        // Only a scenario that steers by heading needs a rudder that turns the robot.
+        let steers = s.events.iter().any(|e| e.action == Action::Heading);
+        match model.design_autopilot(&s.autopilot, &initial_state(s)) {
+            Ok(a) => model.autopilot = a,
+            Err(e) if steers => return Err(e),
+            Err(_) => {}
+        }
+        Ok(model)
     }
 
     /// Buoyancy and its centre (body frame) with CO at depth `z0` and world-down `d_b`
@@ -224,10 +267,11 @@ impl Model {
     }
 
     /// Damping about CO (body frame): the coefficient file's, or the analytic model's
-    /// translational terms plus its strip-theory rotational terms.
+    /// translational terms plus its strip-theory rotational terms; and the lift terms.
     fn damping(&self, y: &State) -> Result<[f64; 6], SimError> {
         let nu = y.velocity;
-        Ok(match &self.damping {
+        let lift = self.lift.force(nu, y.rudder_rad);
+        let base = match &self.damping {
             Damping::Cfd(f) => f
                 .damping(nu, y.rudder_rad)
                 .map_err(|e| SimError::Coefficients(e.to_string()))?,
@@ -243,7 +287,8 @@ impl Model {
                     }
                 })
             }
-        })
+        };
+        Ok(std::array::from_fn(|i| base[i] + lift[i]))
     }
 
     /// Add the floor's penalty contact (body frame about CO) to `control`: at the lowest rim
@@ -321,13 +366,15 @@ impl Model {
         let nu_dot = dynamics::solve6(&m, &rhs).ok_or(SimError::Singular(t))?;
         let p_dot = dynamics::mul(&rot, [nu[0], nu[1], nu[2]]);
         let q_dot = dynamics::quaternion_rate(&q, [nu[3], nu[4], nu[5]], r.quaternion_gain);
+        let rates = self.actuator_rates(y, c);
         Ok(State {
             position_m: p_dot,
             attitude: q_dot,
             velocity: nu_dot,
-            ballast_kg: c.pump_kg_s,
-            battery_x_m: c.battery_m_s,
-            rudder_rad: c.rudder_rad_s,
+            ballast_kg: rates.pump_kg_s,
+            battery_x_m: rates.battery_m_s,
+            rudder_rad: rates.rudder_rad_s,
+            heading_error_integral: rates.heading_error,
         })
     }
 }
@@ -373,5 +420,6 @@ pub fn initial_state(s: &Scenario) -> State {
         battery_x_m: r.battery_x_range_m[0]
             + i.battery * (r.battery_x_range_m[1] - r.battery_x_range_m[0]),
         rudder_rad: i.rudder_deg.to_radians(),
+        heading_error_integral: 0.0,
     }
 }

@@ -56,6 +56,17 @@ impl Actuators {
     /// What event `e` at time `t` does to the commands.
     fn apply(&mut self, e: &Event, t: f64, y: &State, r: &Robot) {
         let (cmd, stops) = (&mut self.cmd, &mut self.stops);
+        // A manual command hands its actuator back from its autopilot.
+        match e.action {
+            Action::Rudder => cmd.heading_rad = None,
+            Action::WaterIn | Action::WaterOut => cmd.depth_m = None,
+            Action::ActuatorIn | Action::ActuatorOut => cmd.pitch_rad = None,
+            Action::Hold => {
+                cmd.depth_m = None;
+                cmd.pitch_rad = None;
+            }
+            _ => {}
+        }
         match e.action {
             Action::WaterIn | Action::WaterOut => {
                 let to = if e.action == Action::WaterIn {
@@ -86,6 +97,22 @@ impl Actuators {
                 stops.rudder = st;
             }
             Action::Thrust => cmd.thrust_n = e.value.unwrap_or(r.thrust_n),
+            // The autopilots drive their actuator's rate; no scheduled end.
+            Action::Heading => {
+                cmd.heading_rad = e.value.map(f64::to_radians);
+                cmd.rudder_rad_s = 0.0;
+                stops.rudder = None;
+            }
+            Action::Depth => {
+                cmd.depth_m = e.value;
+                cmd.pump_kg_s = 0.0;
+                stops.pump = None;
+            }
+            Action::Pitch => {
+                cmd.pitch_rad = e.value.map(f64::to_radians);
+                cmd.battery_m_s = 0.0;
+                stops.battery = None;
+            }
         }
     }
 

@@ -2,4 +2,5 @@
 //! hydrostatics against closed forms, and the simulator's invariants and scenarios.
 
 mod hydrostatics;
+mod manoeuvring;
 mod sim;
