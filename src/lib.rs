@@ -18,6 +18,7 @@ pub mod error;
 pub mod fit;
 pub mod fluent;
 pub mod io;
+pub mod manoeuvres;
 pub mod report;
 pub mod simulate;
 pub mod stats;

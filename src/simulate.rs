@@ -9,29 +9,56 @@ use hydrosim::sim::{self, Model, Trajectory};
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// Read a scenario file and build its model (the coefficient and buoyancy-table paths are
-/// relative to the file).
-pub fn load(path: &Path) -> Result<(Scenario, Model)> {
+/// A scenario with the files it names, read.
+#[derive(Debug, Clone)]
+pub struct Inputs {
+    /// The scenario.
+    pub scenario: Scenario,
+    /// Its coefficient file (`damping = "cfd"`).
+    pub coefficients: Option<CoefficientFile>,
+    /// Its buoyancy table (`buoyancy_table`).
+    pub table: Option<hydrosim::table::BuoyancyTable>,
+}
+
+impl Inputs {
+    /// The model of `s` (this scenario or one made from it) with these files.
+    pub fn model(&self, s: &Scenario, path: &Path) -> Result<Model> {
+        Model::with_table(s, self.coefficients.clone(), self.table.clone())
+            .map_err(|e| Error::invalid(path, None, e.to_string()))
+    }
+}
+
+/// Read a scenario file and the coefficient file and buoyancy table it names (relative to
+/// the scenario's folder).
+pub fn read_inputs(path: &Path) -> Result<Inputs> {
     let text = crate::error::read_text(path)?;
     let dir = path.parent().unwrap_or(Path::new("."));
     let s =
         Scenario::from_toml_in(&text, dir).map_err(|e| Error::format(path, e.line, e.message))?;
-    let coef = match (&s.damping, &s.coefficients) {
+    let coefficients = match (&s.damping, &s.coefficients) {
         (DampingChoice::Cfd, Some(c)) => {
-            let p = path.parent().unwrap_or(Path::new(".")).join(c);
+            let p = dir.join(c);
             Some(CoefficientFile::read(&p).map_err(|e| Error::format(&p, None, e.to_string()))?)
         }
         _ => None,
     };
     let table = match &s.buoyancy_table {
-        Some(t) => Some(crate::tables::read_table(
-            &path.parent().unwrap_or(Path::new(".")).join(t),
-        )?),
+        Some(t) => Some(crate::tables::read_table(&dir.join(t))?),
         None => None,
     };
-    let model = Model::with_table(&s, coef, table)
-        .map_err(|e| Error::invalid(path, None, e.to_string()))?;
-    Ok((s, model))
+    Ok(Inputs {
+        scenario: s,
+        coefficients,
+        table,
+    })
+}
+
+/// Read a scenario file and build its model (the coefficient and buoyancy-table paths are
+/// relative to the file).
+pub fn load(path: &Path) -> Result<(Scenario, Model)> {
+    let inputs = read_inputs(path)?;
+    let model = inputs.model(&inputs.scenario, path)?;
+    Ok((inputs.scenario, model))
 }
 
 /// Run a loaded scenario.

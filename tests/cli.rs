@@ -250,3 +250,34 @@ fn added_mass_prints_both_panel_counts_and_writes_the_file_entry() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("from 16 to 4000"));
     assert!(!bad.exists());
 }
+
+#[test]
+fn manoeuvres_write_their_numbers_the_stability_verdict_and_a_plot_per_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = hydrofit()
+        .current_dir(root())
+        .args(["manoeuvres", "-o"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let md = std::fs::read_to_string(dir.path().join("manoeuvres.md")).unwrap();
+    for want in [
+        "C = Y_v N_r' - N_v Y_r'",
+        "| -10 | 1.268 |",
+        "| 10/10 |",
+        "## Pull-out",
+        "| 90 |",
+    ] {
+        assert!(md.contains(want), "missing {want:?} in\n{md}");
+    }
+    for name in [
+        "turning-circle-m10",
+        "zigzag-10-10",
+        "pull-out-m10",
+        "heading-change-90",
+    ] {
+        assert!(dir.path().join(format!("{name}.png")).exists(), "{name}");
+        assert!(dir.path().join(format!("{name}.csv")).exists(), "{name}");
+    }
+}

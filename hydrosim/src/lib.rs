@@ -36,6 +36,7 @@ pub mod hydrostatics;
 pub mod integrate;
 pub mod lift;
 pub mod linalg;
+pub mod manoeuvres;
 pub mod panel;
 pub mod pchip;
 pub mod quadrature;

@@ -94,6 +94,11 @@ pub enum Action {
     /// Engage the pitch hold on the battery at pitch `value` (degrees, nose up positive); an
     /// `actuator_in`, `actuator_out` or `hold` event hands the battery back.
     Pitch,
+    /// Start a zig-zag (ITTC 7.5-04-02-01): rudder `value` degrees (positive: bow to
+    /// starboard first), reversed each time the heading has turned `switch_deg` (default
+    /// `|value|`) from the heading at the start, to the side the rudder pushes; a `rudder` or
+    /// `heading` event ends it.
+    Zigzag,
 }
 
 /// A timed event.
@@ -104,8 +109,11 @@ pub struct Event {
     pub t_s: f64,
     /// What happens.
     pub action: Action,
-    /// Degrees for `rudder`, N for `thrust`.
+    /// Degrees for `rudder`, `heading`, `pitch` and `zigzag`, N for `thrust`, m for `depth`.
     pub value: Option<f64>,
+    /// For `zigzag`: the heading change that reverses the rudder, degrees.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub switch_deg: Option<f64>,
 }
 
 /// The initial state.
@@ -326,6 +334,19 @@ impl Scenario {
                     .into())
                 }
                 _ => {}
+            }
+            if e.action == Action::Zigzag {
+                let ok = e
+                    .value
+                    .is_some_and(|v| v != 0.0 && v.abs() <= self.robot.rudder_limit_deg)
+                    && e.switch_deg.is_none_or(|s| s > 0.0 && s < 180.0);
+                if !ok {
+                    return Err(format!(
+                        "zigzag event at {} s needs a rudder value within +-{} degrees (not 0) and a switch_deg in (0, 180)",
+                        e.t_s, self.robot.rudder_limit_deg
+                    )
+                    .into());
+                }
             }
             if e.action == Action::Rudder {
                 match e.value {

@@ -179,6 +179,17 @@ pub enum Command {
         #[arg(short, long)]
         output: Option<PathBuf>,
     },
+    /// The standard manoeuvres (ITTC) of a surface scenario: turning circles, zig-zags, a
+    /// pull-out and closed-loop heading changes; their numbers (manoeuvres.md), CSVs and PNGs.
+    Manoeuvres {
+        /// The base scenario: its robot, damping and thrust (default the surface run at
+        /// rudder 0).
+        #[arg(default_value = "hydrosim/scenarios/surface-rudder0.toml")]
+        scenario: PathBuf,
+        /// Output folder (default: reports/manoeuvres).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
     /// Write a synthetic batch in real Fluent formats from the documented ground truth.
     Synth {
         /// Output folder.
@@ -278,6 +289,11 @@ impl Layout {
     /// `reports/sim`.
     pub fn sim(&self) -> PathBuf {
         self.reports.join("sim")
+    }
+
+    /// Standard manoeuvres.
+    pub fn manoeuvres(&self) -> PathBuf {
+        self.reports.join("manoeuvres")
     }
 
     /// The shipped mesh of the default hull, `coefficients/hull-report-cylinder.stl`.
@@ -380,6 +396,12 @@ fn execute(cmd: Command) -> crate::Result<()> {
             output.as_deref(),
         ),
         Command::Simulate { scenario, output } => tools::simulate(&scenario, output).map(|_| ()),
+        Command::Manoeuvres { scenario, output } => {
+            let out = output.unwrap_or_else(|| Layout::default().manoeuvres());
+            crate::manoeuvres::run(&scenario, &out).map(|md| {
+                println!("{md}\n  {}", out.join("manoeuvres.md").display());
+            })
+        }
         Command::Synth {
             out_dir,
             seed,

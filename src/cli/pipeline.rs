@@ -218,6 +218,16 @@ pub(super) fn run_all(batch: &Path, layout: &Layout, scenarios: &Path) -> crate:
     let md = layout.sim().join("validation.md");
     crate::io::write_atomic(&md, tools::validation_markdown(&figures).as_bytes())?;
     println!("validation summary: {}", md.display());
+    // The standard manoeuvres of the surface run.
+    let base = scenarios.join("surface-rudder0.toml");
+    if base.exists() {
+        let out = layout.manoeuvres();
+        crate::manoeuvres::run(&base, &out)?;
+        println!(
+            "standard manoeuvres: {}",
+            out.join("manoeuvres.md").display()
+        );
+    }
     Ok(())
 }
 

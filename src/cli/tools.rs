@@ -70,7 +70,7 @@ pub(super) fn simulate(scenario: &Path, output: Option<PathBuf>) -> crate::Resul
 
 pub(super) fn validation_markdown(runs: &[RunFigures]) -> String {
     use std::fmt::Write as _;
-    let mut s = String::from("# Validation runs\n\nThe report's cases (iterations 4 to 7), run by `hydrofit run` from `hydrosim/scenarios/`. Depths of CO in m (positive down), vertical speeds in m/s, pitch in degrees. The report's float settles at 0.057 m, level (figures 42 and 43).\n\n| scenario | damping | deepest | fastest descent | fastest ascent | end depth | end pitch | simulated s per wall s | what |\n|---|---|---|---|---|---|---|---|---|\n");
+    let mut s = String::from("# Validation runs\n\nThe report's cases (iterations 4 to 7), run by `hydrofit run` from `hydrosim/scenarios/`. Depths of CO in m (positive down), vertical speeds in m/s, pitch in degrees. The report's float settles at 0.057 m, level (figures 42 and 43). The surface runs' directional stability (the straight-line criterion and the eigenvalues of the simulator's linearisation) and their standard manoeuvres are in `reports/manoeuvres/manoeuvres.md`. It says whether the surface runs turn on circles set by the rudder (criterion positive: stable) or fall into loops whatever the rudder (negative: unstable).\n\n| scenario | damping | deepest | fastest descent | fastest ascent | end depth | end pitch | simulated s per wall s | what |\n|---|---|---|---|---|---|---|---|---|\n");
     for r in runs {
         let _ = writeln!(
             s,

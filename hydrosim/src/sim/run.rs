@@ -25,11 +25,22 @@ fn schedule(t: f64, from: f64, to: f64, rate: f64) -> (f64, Option<(f64, f64)>) 
     (dir * rate, Some((t + (to - from).abs() / rate, to)))
 }
 
-/// The actuators between events: the commands and the pending ends of their motions.
+/// A zig-zag in progress: the rudder angle (rad, signed: the side it pushes now), the
+/// heading change that reverses it (rad) and the heading at its start (rad).
+#[derive(Debug, Clone, Copy)]
+struct Zigzag {
+    rudder: f64,
+    switch: f64,
+    start_heading: f64,
+}
+
+/// The actuators between events: the commands, the pending ends of their motions and a
+/// zig-zag in progress.
 #[derive(Debug, Clone, Copy)]
 struct Actuators {
     cmd: Commands,
     stops: Stops,
+    zigzag: Option<Zigzag>,
 }
 
 impl Actuators {
@@ -57,8 +68,11 @@ impl Actuators {
     fn apply(&mut self, e: &Event, t: f64, y: &State, r: &Robot) {
         let (cmd, stops) = (&mut self.cmd, &mut self.stops);
         // A manual command hands its actuator back from its autopilot.
+        if matches!(e.action, Action::Rudder | Action::Heading | Action::Zigzag) {
+            self.zigzag = None;
+        }
         match e.action {
-            Action::Rudder => cmd.heading_rad = None,
+            Action::Rudder | Action::Zigzag => cmd.heading_rad = None,
             Action::WaterIn | Action::WaterOut => cmd.depth_m = None,
             Action::ActuatorIn | Action::ActuatorOut => cmd.pitch_rad = None,
             Action::Hold => {
@@ -113,6 +127,45 @@ impl Actuators {
                 cmd.battery_m_s = 0.0;
                 stops.battery = None;
             }
+            Action::Zigzag => {
+                let rudder = e.value.unwrap_or(0.0).to_radians();
+                let z = Zigzag {
+                    rudder,
+                    switch: e
+                        .switch_deg
+                        .unwrap_or(rudder.to_degrees().abs())
+                        .to_radians(),
+                    start_heading: dynamics::euler(&dynamics::rotation(&y.attitude))[2],
+                };
+                self.steer(t, y, r, z);
+            }
+        }
+    }
+
+    /// Put the rudder on its way to the zig-zag's side and keep the zig-zag.
+    fn steer(&mut self, t: f64, y: &State, r: &Robot, z: Zigzag) {
+        let (rate, st) = schedule(t, y.rudder_rad, z.rudder, r.rudder_rate_deg_s.to_radians());
+        self.cmd.rudder_rad_s = rate;
+        self.stops.rudder = st;
+        self.zigzag = Some(z);
+    }
+
+    /// Reverse the zig-zag's rudder once the heading has turned its switch angle to the side
+    /// the rudder pushes (positive rudder turns the bow to starboard, heading increasing).
+    fn check_zigzag(&mut self, t: f64, y: &State, r: &Robot) {
+        let Some(z) = self.zigzag else { return };
+        let psi = dynamics::euler(&dynamics::rotation(&y.attitude))[2];
+        let turned = crate::autopilot::angle_error(psi, z.start_heading);
+        if turned * z.rudder.signum() >= z.switch {
+            self.steer(
+                t,
+                y,
+                r,
+                Zigzag {
+                    rudder: -z.rudder,
+                    ..z
+                },
+            );
         }
     }
 
@@ -181,6 +234,7 @@ pub fn run(s: &Scenario, model: &Model) -> Result<Trajectory, SimError> {
             ..Commands::default()
         },
         stops: Stops::default(),
+        zigzag: None,
     };
     let mut events = s.events.clone();
     events.sort_by(|a, b| a.t_s.total_cmp(&b.t_s));
@@ -190,8 +244,9 @@ pub fn run(s: &Scenario, model: &Model) -> Result<Trajectory, SimError> {
     let (mut ev, mut k_out, mut t, mut steps) = (0, 0, 0.0, 0);
     let mut h_dp = s.max_step_s.min(0.01);
     loop {
-        // Actuator ends and events due now.
+        // Actuator ends, a zig-zag's reversal and events due now.
         act.finish_due(t, &mut y);
+        act.check_zigzag(t, &y, &s.robot);
         while ev < events.len() && events[ev].t_s <= t + 1e-9 {
             act.apply(&events[ev], t, &y, &s.robot);
             ev += 1;
@@ -216,6 +271,10 @@ pub fn run(s: &Scenario, model: &Model) -> Result<Trajectory, SimError> {
         }
         if let Some(stop) = act.next_stop() {
             next = next.min(stop);
+        }
+        // A zig-zag watches the heading at every integration step.
+        if act.zigzag.is_some() {
+            next = next.min(t + s.step_s.min(s.max_step_s));
         }
         let (y1, n) = integrate_interval(s, model, act.cmd, (t, next), &y, &mut h_dp)?;
         y = y1;

@@ -2,5 +2,6 @@
 //! hydrostatics against closed forms, and the simulator's invariants and scenarios.
 
 mod hydrostatics;
+mod manoeuvres;
 mod manoeuvring;
 mod sim;

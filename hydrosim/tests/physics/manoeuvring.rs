@@ -141,6 +141,7 @@ fn the_heading_autopilot_turns_90_degrees_at_1_m_s_and_settles() {
         t_s,
         action,
         value: Some(value),
+        switch_deg: None,
     };
     // 12.4 N holds about 1 m/s (20 N gives 1.268 m/s; drag goes as u^2).
     let s = Scenario {
@@ -195,6 +196,7 @@ fn the_depth_and_pitch_holds_take_the_robot_to_1_m_level() {
         t_s,
         action,
         value: Some(value),
+        switch_deg: None,
     };
     let s = Scenario {
         duration_s: 600.0,

@@ -1,0 +1,176 @@
+//! The standard manoeuvres of a surface scenario (ITTC 7.5-04-02-01): turning circles at
+//! the report's rudder angles, zig-zags, a pull-out and closed-loop heading changes, run with
+//! [`hydrosim::manoeuvres`]; their numbers as Markdown, and each run's trajectory as CSV and
+//! PNG. The straight-line stability criterion at the approach speed says whether the robot
+//! runs straight at all, and so how the open-loop runs are to be read.
+
+use crate::error::Result;
+use hydrosim::manoeuvres::{self as m, Manoeuvre};
+use hydrosim::sim::Commands;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// Straight approach before each manoeuvre, s (the autopilot holds the heading).
+pub const APPROACH_S: f64 = 30.0;
+
+/// The manoeuvres run: turning circles at the report's rudder angles (the report's sign:
+/// negative turns the bow to port), 10/10 and 10/20 zig-zags (the rudder stops at 10
+/// degrees, so no 20/20), a pull-out after the 10 degree turn, and closed-loop heading
+/// changes of 90 and 180 degrees.
+pub fn standard_set() -> Vec<(Manoeuvre, f64)> {
+    let mut v: Vec<(Manoeuvre, f64)> = [0.0, -5.0, -7.5, -10.0]
+        .into_iter()
+        .map(|d| (Manoeuvre::TurningCircle { rudder_deg: d }, 400.0))
+        .collect();
+    v.push((
+        Manoeuvre::ZigZag {
+            rudder_deg: 10.0,
+            switch_deg: 10.0,
+        },
+        120.0,
+    ));
+    v.push((
+        Manoeuvre::ZigZag {
+            rudder_deg: 10.0,
+            switch_deg: 20.0,
+        },
+        160.0,
+    ));
+    v.push((
+        Manoeuvre::PullOut {
+            rudder_deg: -10.0,
+            turn_s: 90.0,
+        },
+        240.0,
+    ));
+    for c in [90.0, 180.0] {
+        v.push((Manoeuvre::HeadingChange { change_deg: c }, 150.0));
+    }
+    v
+}
+
+fn opt(v: Option<f64>, digits: usize) -> String {
+    v.map(|x| format!("{x:.digits$}"))
+        .unwrap_or_else(|| "not reached".into())
+}
+
+/// Run the standard set from the scenario at `base` and write `manoeuvres.md`, and a CSV and
+/// a PNG per manoeuvre, into `out`. Returns the Markdown.
+pub fn run(base: &Path, out: &Path) -> Result<String> {
+    let inputs = crate::simulate::read_inputs(base)?;
+    let b = &inputs.scenario;
+    let mut md = format!(
+        "# Standard manoeuvres\n\nITTC 7.5-04-02-01 definitions, run by `hydrofit run` from `{}` ({} damping, its thrust and robot). Each starts with a {APPROACH_S} s straight approach on the heading autopilot; the manoeuvre is executed at t = {APPROACH_S} s. Rudder angles in the report's sign (negative: bow to port). Lengths in m, angles in degrees, times in s.\n\n",
+        base.display(),
+        format!("{:?}", b.damping).to_lowercase()
+    );
+    let mut rows = Vec::new();
+    for (man, run_s) in standard_set() {
+        let s = man.scenario(b, APPROACH_S, run_s);
+        let model = inputs.model(&s, base)?;
+        let tr = crate::simulate::run(base, &s, &model)?;
+        let csv = out.join(format!("{}.csv", s.name));
+        crate::io::write_atomic(&csv, crate::simulate::csv(&tr).as_bytes())?;
+        crate::report::sim_plots::figure(&tr, &s.description, &csv.with_extension("png"))?;
+        if rows.is_empty() {
+            // Straight running at the approach's steady speed.
+            let at = tr
+                .rows
+                .iter()
+                .rev()
+                .find(|r| r.t <= APPROACH_S)
+                .map(|r| r.state)
+                .unwrap_or_default();
+            let c = Commands {
+                thrust_n: tr.rows.first().map(|r| r.thrust_n).unwrap_or(0.0),
+                ..Commands::default()
+            };
+            let sr = model
+                .straight_running(&at, &c)
+                .map_err(|e| crate::Error::invalid(base, None, e.to_string()))?;
+            let verdict = if sr.criterion_says_stable() {
+                "C > 0: the robot is directionally stable. It runs straight with the rudder at 0, and a turn ends when the rudder returns to 0 (pull-out below)."
+            } else {
+                "C < 0: the robot is directionally unstable. With the rudder at 0 a small disturbance grows into a turn, and the open-loop runs end in loops whatever the rudder: that, not the rudder, sets their radius. Only feedback runs it straight."
+            };
+            let _ = write!(
+                md,
+                "## Straight-line stability\n\n{}\n\n{verdict}\n\n",
+                sr.summary()
+            );
+        }
+        rows.push((man, tr));
+    }
+    write_tables(&mut md, &rows);
+    crate::io::write_atomic(&out.join("manoeuvres.md"), md.as_bytes())?;
+    Ok(md)
+}
+
+fn write_tables(md: &mut String, rows: &[(Manoeuvre, hydrosim::sim::Trajectory)]) {
+    md.push_str("## Turning circles (open loop)\n\n| rudder | approach speed | advance | transfer | tactical diameter | steady turning diameter | drift angle | speed loss | steady yaw rate (rad/s) |\n|---|---|---|---|---|---|---|---|---|\n");
+    for (man, tr) in rows {
+        if let Manoeuvre::TurningCircle { rudder_deg } = man {
+            match m::turning_circle(tr, APPROACH_S) {
+                Some(t) if t.yaw_rate.abs() > 1e-4 => {
+                    let _ = writeln!(
+                        md,
+                        "| {rudder_deg} | {:.3} | {} | {} | {} | {:.2} | {:.2} | {:.1} % | {:.4} |",
+                        t.approach_speed,
+                        opt(t.advance, 2),
+                        opt(t.transfer, 2),
+                        opt(t.tactical_diameter, 2),
+                        t.steady_diameter,
+                        t.drift_deg,
+                        100.0 * t.speed_loss,
+                        t.yaw_rate
+                    );
+                }
+                Some(t) => {
+                    let _ = writeln!(
+                        md,
+                        "| {rudder_deg} | {:.3} | runs straight | | | | | | {:.1e} |",
+                        t.approach_speed, t.yaw_rate
+                    );
+                }
+                None => {}
+            }
+        }
+    }
+    md.push_str("\n## Zig-zags (open loop)\n\n| rudder / heading | initial turning time | first overshoot | second overshoot | time to the second overshoot's extreme |\n|---|---|---|---|---|\n");
+    for (man, tr) in rows {
+        if let Manoeuvre::ZigZag {
+            rudder_deg,
+            switch_deg,
+        } = man
+        {
+            let z = m::zigzag(tr, APPROACH_S, *switch_deg, rudder_deg.signum());
+            let _ = writeln!(
+                md,
+                "| {rudder_deg}/{switch_deg} | {} | {} | {} | {} |",
+                opt(z.initial_turning_time, 1),
+                opt(z.first_overshoot, 2),
+                opt(z.second_overshoot, 2),
+                opt(z.time_to_second_extreme, 1)
+            );
+        }
+    }
+    md.push_str("\nThe rudder stops at 10 degrees (and the CFD sets at 10), so the 20/20 zig-zag is run as 10/20.\n\n## Pull-out\n\n| rudder during the turn | turn | residual yaw rate (rad/s) |\n|---|---|---|\n");
+    for (man, tr) in rows {
+        if let Manoeuvre::PullOut { rudder_deg, turn_s } = man {
+            let r = m::residual_yaw_rate(tr, APPROACH_S + turn_s);
+            let _ = writeln!(md, "| {rudder_deg} | {turn_s} s | {r:.2e} |");
+        }
+    }
+    md.push_str("\nA residual yaw rate of 0 after the rudder returns to 0 is the test of directional stability.\n\n## Heading changes (closed loop, heading autopilot)\n\n| change | overshoot | time to stay within 1 degree |\n|---|---|---|\n");
+    for (man, tr) in rows {
+        if let Manoeuvre::HeadingChange { change_deg } = man {
+            let h = m::heading_change(tr, APPROACH_S, *change_deg);
+            let _ = writeln!(
+                md,
+                "| {change_deg} | {:.2} | {} |",
+                h.overshoot_deg,
+                opt(h.settling_time, 1)
+            );
+        }
+    }
+}
