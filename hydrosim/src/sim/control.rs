@@ -80,6 +80,9 @@ impl Model {
             rudder_rad_s: c.rudder_rad_s,
             heading_error: 0.0,
         };
+        if c.heading_rad.is_none() && c.depth_m.is_none() && c.pitch_rad.is_none() {
+            return out;
+        }
         let euler = dynamics::euler(&dynamics::rotation(&y.attitude));
         let nu = y.velocity;
         if let Some(psi_d) = c.heading_rad {
