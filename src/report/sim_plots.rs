@@ -17,6 +17,8 @@ struct Panel {
     curves: Vec<(&'static str, RGBColor, Series)>,
     /// Whether the y axis points down (depth).
     y_down: bool,
+    /// Whether a metre is as long on both axes (the horizontal path: circles stay round).
+    equal_aspect: bool,
 }
 
 fn range(s: &[Series], k: usize) -> (f64, f64) {
@@ -38,6 +40,7 @@ fn panels(tr: &Trajectory) -> [Panel; 4] {
                 curve(&|r| (r.state.position_m[0], r.state.position_m[2])),
             )],
             y_down: true,
+            equal_aspect: false,
         },
         Panel {
             caption: "path in the x-y plane",
@@ -49,6 +52,7 @@ fn panels(tr: &Trajectory) -> [Panel; 4] {
                 curve(&|r| (r.state.position_m[0], r.state.position_m[1])),
             )],
             y_down: false,
+            equal_aspect: true,
         },
         Panel {
             caption: "body velocities",
@@ -60,6 +64,7 @@ fn panels(tr: &Trajectory) -> [Panel; 4] {
                 ("w", RED, curve(&|r| (r.t, r.state.velocity[2]))),
             ],
             y_down: false,
+            equal_aspect: false,
         },
         Panel {
             caption: "pitch and roll",
@@ -70,6 +75,7 @@ fn panels(tr: &Trajectory) -> [Panel; 4] {
                 ("roll", RED, curve(&|r| (r.t, r.euler[0].to_degrees()))),
             ],
             y_down: false,
+            equal_aspect: false,
         },
     ]
 }
@@ -77,8 +83,18 @@ fn panels(tr: &Trajectory) -> [Panel; 4] {
 /// Draw one panel into `cell`.
 fn draw_panel(cell: &super::Area<'_>, p: Panel) -> super::Drawn {
     let ss: Vec<Series> = p.curves.iter().map(|s| s.2.clone()).collect();
-    let (x0, x1) = range(&ss, 0);
-    let (y0, y1) = range(&ss, 1);
+    let (mut x0, mut x1) = range(&ss, 0);
+    let (mut y0, mut y1) = range(&ss, 1);
+    if p.equal_aspect {
+        // The plotting area: the cell less the label areas, the caption and the margins.
+        let (w, h) = cell.dim_in_pixel();
+        let (pw, ph) = ((w as f64 - 90.0).max(1.0), (h as f64 - 85.0).max(1.0));
+        let (dx, dy) = ((x1 - x0).max(1e-9), (y1 - y0).max(1e-9));
+        let scale = (dx / pw).max(dy / ph);
+        let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+        (x0, x1) = (cx - 0.5 * scale * pw, cx + 0.5 * scale * pw);
+        (y0, y1) = (cy - 0.5 * scale * ph, cy + 0.5 * scale * ph);
+    }
     let yr = padded(y0, y1);
     let yr = if p.y_down { yr.end..yr.start } else { yr };
     let mut c = ChartBuilder::on(cell)
