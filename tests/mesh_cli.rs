@@ -150,32 +150,12 @@ fn the_simulator_floats_the_robot_on_its_mesh_table_as_on_its_hull_table() {
         table.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let scenario = |extra: &str| {
-        format!(
-            "name = \"float\"\nduration_s = 200.0\ndamping = \"analytic\"\nrestoring = \"table\"\n{extra}\n[initial]\nposition_m = [0.0, 0.0, 0.0]\n"
-        )
+    let d = dir.path();
+    let run = |name: &str, extra: &str| {
+        end_depth(d, name, &simulate(d, name, &float_scenario(extra, "")))
     };
-    let end_depth = |name: &str, text: &str| {
-        let s = write(dir.path(), name, text);
-        let out = dir.path().join(format!("{name}.csv"));
-        let o = hydrofit(&["simulate", s.to_str().unwrap(), "-o", out.to_str().unwrap()]);
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        let csv = std::fs::read_to_string(&out).unwrap();
-        let last = csv
-            .lines()
-            .last()
-            .unwrap()
-            .split(',')
-            .nth(3)
-            .unwrap()
-            .to_string();
-        last.parse::<f64>().unwrap()
-    };
-    let on_mesh = end_depth(
-        "mesh.toml",
-        &scenario("buoyancy_table = \"robot-upright.json\""),
-    );
-    let on_hull = end_depth("hull.toml", &scenario(""));
+    let on_mesh = run("mesh.toml", "buoyancy_table = \"robot-upright.json\"");
+    let on_hull = run("hull.toml", "");
     // The 256-gon displaces 1e-4 less than the circle: the float sits deeper by about
     // 1e-4 V / A_wp = 1.8e-6 m^3 / 0.165 m^2 = 1.1e-5 m.
     println!("float: {on_mesh} m on the mesh table, {on_hull} m on the hull table");
@@ -199,17 +179,11 @@ fn the_simulator_floats_the_robot_on_its_mesh_table_as_on_its_hull_table() {
         ..t.clone()
     };
     hydrofit::tables::write_table(&cut, &dir.path().join("half.json"), None).unwrap();
-    let s = write(
-        dir.path(),
+    let o = simulate(
+        d,
         "half.toml",
-        &scenario("buoyancy_table = \"half.json\""),
+        &float_scenario("buoyancy_table = \"half.json\"", ""),
     );
-    let o = hydrofit(&[
-        "simulate",
-        s.to_str().unwrap(),
-        "-o",
-        dir.path().join("h.csv").to_str().unwrap(),
-    ]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
         !o.status.success() && err.contains("expected -90 to 90"),
@@ -227,35 +201,51 @@ fn a_scenario_hull_reads_its_offsets_file_beside_the_scenario() {
         "hull.csv",
         "x_m,r_m\n-0.6,0.06875\n0,0.06875\n0.6,0.06875\n",
     );
-    let scenario = |hull: &str| {
-        format!(
-            "name = \"float\"\nduration_s = 200.0\ndamping = \"analytic\"\nrestoring = \"table\"\n[initial]\nposition_m = [0.0, 0.0, 0.0]\n{hull}"
-        )
-    };
-    let run = |name: &str, text: &str| {
-        let s = write(dir.path(), name, text);
-        let out = dir.path().join(format!("{name}.csv"));
-        hydrofit(&["simulate", s.to_str().unwrap(), "-o", out.to_str().unwrap()])
-    };
-    let depth = |o: std::process::Output, name: &str| {
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        let csv = std::fs::read_to_string(dir.path().join(format!("{name}.csv"))).unwrap();
-        let last = csv
-            .lines()
-            .last()
-            .unwrap()
-            .split(',')
-            .nth(3)
-            .unwrap()
-            .to_string();
-        last.parse::<f64>().unwrap()
-    };
+    let d = dir.path();
     let offsets = "[robot.hull]\nname = \"cyl-offsets\"\n[[robot.hull.piece]]\nkind = \"offsets\"\nfile = \"hull.csv\"\n";
-    let a = depth(run("offsets.toml", &scenario(offsets)), "offsets.toml");
-    let b = depth(run("plain.toml", &scenario("")), "plain.toml");
+    let a = end_depth(
+        d,
+        "offsets.toml",
+        &simulate(d, "offsets.toml", &float_scenario("", offsets)),
+    );
+    let b = end_depth(
+        d,
+        "plain.toml",
+        &simulate(d, "plain.toml", &float_scenario("", "")),
+    );
     assert!((a - b).abs() < 1e-9, "{a} vs {b}");
     let missing = offsets.replace("hull.csv", "nope.csv");
-    let o = run("missing.toml", &scenario(&missing));
+    let o = simulate(d, "missing.toml", &float_scenario("", &missing));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success() && err.contains("nope.csv"), "{err}");
+}
+
+/// A 200 s float of the report's robot from the surface, analytic damping, table restoring;
+/// `extra` goes before `[initial]` (scenario keys), `tail` after it (tables).
+fn float_scenario(extra: &str, tail: &str) -> String {
+    format!(
+        "name = \"float\"\nduration_s = 200.0\ndamping = \"analytic\"\nrestoring = \"table\"\n{extra}\n[initial]\nposition_m = [0.0, 0.0, 0.0]\n{tail}"
+    )
+}
+
+/// Run scenario `text` (written to `dir/name`) and return the output, the trajectory beside.
+fn simulate(dir: &std::path::Path, name: &str, text: &str) -> std::process::Output {
+    let s = write(dir, name, text);
+    let out = dir.join(format!("{name}.csv"));
+    hydrofit(&["simulate", s.to_str().unwrap(), "-o", out.to_str().unwrap()])
+}
+
+/// The final depth of CO of the trajectory `dir/name.csv`, m.
+fn end_depth(dir: &std::path::Path, name: &str, o: &std::process::Output) -> f64 {
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let csv = std::fs::read_to_string(dir.join(format!("{name}.csv"))).unwrap();
+    let last = csv
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .nth(3)
+        .unwrap()
+        .to_string();
+    last.parse::<f64>().unwrap()
 }

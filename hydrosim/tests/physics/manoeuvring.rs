@@ -136,13 +136,7 @@ fn without_its_body_lift_a_stable_robot_runs_straight_no_more() {
 
 #[test]
 fn the_heading_autopilot_turns_90_degrees_at_1_m_s_and_settles() {
-    use hydrosim::scenario::{Action, Event, Initial};
-    let ev = |t_s: f64, action: Action, value: f64| Event {
-        t_s,
-        action,
-        value: Some(value),
-        switch_deg: None,
-    };
+    use hydrosim::scenario::{Action, Initial};
     // 12.4 N holds about 1 m/s (20 N gives 1.268 m/s; drag goes as u^2).
     let s = Scenario {
         duration_s: 140.0,
@@ -153,8 +147,8 @@ fn the_heading_autopilot_turns_90_degrees_at_1_m_s_and_settles() {
             ..Default::default()
         },
         events: vec![
-            ev(0.0, Action::Heading, 0.0),
-            ev(20.0, Action::Heading, 90.0),
+            event(0.0, Action::Heading, 0.0),
+            event(20.0, Action::Heading, 90.0),
         ],
         ..Scenario::default()
     };
@@ -191,20 +185,17 @@ fn the_heading_autopilot_turns_90_degrees_at_1_m_s_and_settles() {
 
 #[test]
 fn the_depth_and_pitch_holds_take_the_robot_to_1_m_level() {
-    use hydrosim::scenario::{Action, Event, Initial};
-    let ev = |t_s: f64, action: Action, value: f64| Event {
-        t_s,
-        action,
-        value: Some(value),
-        switch_deg: None,
-    };
+    use hydrosim::scenario::{Action, Initial};
     let s = Scenario {
         duration_s: 600.0,
         initial: Initial {
             position_m: [0.0, 0.0, 0.057],
             ..Default::default()
         },
-        events: vec![ev(0.0, Action::Depth, 1.0), ev(0.0, Action::Pitch, 0.0)],
+        events: vec![
+            event(0.0, Action::Depth, 1.0),
+            event(0.0, Action::Pitch, 0.0),
+        ],
         ..Scenario::default()
     };
     s.validate().unwrap();
@@ -229,4 +220,14 @@ fn the_depth_and_pitch_holds_take_the_robot_to_1_m_level() {
         - s.robot.structure_mass_kg
         - s.robot.battery_mass_kg;
     assert!((water - margin).abs() < 0.02, "{water} vs {margin}");
+}
+
+/// An event with a value.
+fn event(t_s: f64, action: hydrosim::scenario::Action, value: f64) -> hydrosim::scenario::Event {
+    hydrosim::scenario::Event {
+        t_s,
+        action,
+        value: Some(value),
+        switch_deg: None,
+    }
 }
