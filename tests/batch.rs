@@ -398,3 +398,106 @@ fn the_last_force_report_print_wins_unless_configured() {
     );
     assert_eq!(batch::load(dir.path()).unwrap().samples[0].tau[0], 1.0);
 }
+
+/// The example's rudder -5, axis x runs, plus combined-motion rows on copies of the forward
+/// 0.9 m/s run (inflow x-: the example's body moves along +x).
+fn with_combined_rows(extra_rows: &str) -> tempfile::TempDir {
+    let dir = crate::example_subset("-5", "x", "[grid]\nallow_partial = true\n");
+    let cases = std::fs::read_to_string(dir.path().join("cases.csv")).unwrap();
+    let src = dir.path().join("runs/r-5_xneg_0.9-rfile.out");
+    for name in ["drift4", "yaw02"] {
+        std::fs::copy(&src, dir.path().join(format!("runs/{name}.out"))).unwrap();
+    }
+    let mut text =
+        String::from("file,rudder_deg,axis,direction,speed_mps,drift_deg,yaw_rate_rad_s\n");
+    for l in cases.lines().skip(1) {
+        text.push_str(&format!("{l},,\n"));
+    }
+    text.push_str(extra_rows);
+    write(dir.path(), "cases.csv", &text);
+    dir
+}
+
+#[test]
+fn combined_motion_rows_carry_their_body_velocity_and_stay_out_of_the_damping_fits() {
+    let plain = crate::example_subset("-5", "x", "[grid]\nallow_partial = true\n");
+    let (f0, _) = hydrofit::fit::fit_batch(&batch::load(plain.path()).unwrap()).unwrap();
+    let dir = with_combined_rows("runs/drift4.out,-5,x,-,0.9,4,\nruns/yaw02.out,-5,x,-,0.9,,0.2\n");
+    let b = batch::load(dir.path()).unwrap();
+    let drift = b
+        .samples
+        .iter()
+        .find(|s| s.case.file.ends_with("drift4.out"))
+        .unwrap();
+    let beta = 4f64.to_radians();
+    let want = [0.9 * beta.cos(), 0.9 * beta.sin(), 0.0];
+    for (got, want) in drift.velocity.iter().zip(want) {
+        assert!((got - want).abs() < 1e-12, "{:?}", drift.velocity);
+    }
+    let yaw = b
+        .samples
+        .iter()
+        .find(|s| s.case.file.ends_with("yaw02.out"))
+        .unwrap();
+    assert_eq!(
+        (yaw.velocity, yaw.rates),
+        ([0.9, 0.0, 0.0], [0.0, 0.0, 0.2])
+    );
+    // The grid is the single-axis runs': nothing extra, nothing more missing.
+    assert!(b.grid.extra.is_empty(), "{:?}", b.grid.extra);
+    let (f, sum) = hydrofit::fit::fit_batch(&b).unwrap();
+    let combined: Vec<_> = sum
+        .excluded
+        .iter()
+        .filter(|e| e.contains("combined motion"))
+        .collect();
+    assert_eq!(combined.len(), 2, "{:?}", sum.excluded);
+    // The damping sets are those of the single-axis runs alone.
+    assert_eq!(f.sets.len(), f0.sets.len());
+    for (a, b) in f.sets.iter().zip(&f0.sets) {
+        assert_eq!(
+            (a.set.linear, a.set.quadratic),
+            (b.set.linear, b.set.quadratic)
+        );
+    }
+    // The samples table shows the rates and angles.
+    let frame = hydrofit::batch::table::samples_frame(&b.samples).unwrap();
+    for c in ["p", "q", "r", "drift_deg", "attack_deg"] {
+        assert!(frame.column(c).is_ok(), "{c}");
+    }
+}
+
+#[test]
+fn contradictory_combined_motion_rows_are_refused_with_file_and_line() {
+    let refused = |rows: &str| {
+        let dir = with_combined_rows(rows);
+        let n = std::fs::read_to_string(dir.path().join("cases.csv"))
+            .unwrap()
+            .lines()
+            .count();
+        let e = match batch::load(dir.path()) {
+            Ok(_) => panic!("expected the manifest to be refused"),
+            Err(e) => e.to_string(),
+        };
+        (e, n)
+    };
+    // A drift on a run whose inflow is not the forward motion (x+ gives u < 0 here).
+    let (e, n) = refused("runs/drift4.out,-5,x,+,0.9,4,\n");
+    assert!(
+        e.contains("cases.csv") && e.contains("forward motion"),
+        "{e}"
+    );
+    assert!(e.contains(&format!(":{n}")), "line {n}: {e}");
+    // A drift angle of 90 degrees or more is no drift.
+    let (e, _) = refused("runs/drift4.out,-5,x,-,0.9,95,\n");
+    assert!(e.contains("drift_deg must be within +-90"), "{e}");
+    // The same combined run twice is a duplicate (the same forward run with a drift is not).
+    let (e, _) = refused("runs/drift4.out,-5,x,-,0.9,4,\nruns/yaw02.out,-5,x,-,0.9,4,\n");
+    assert!(
+        e.contains("duplicate run") && e.contains("drift 4 deg"),
+        "{e}"
+    );
+    // Not a number.
+    let (e, n) = refused("runs/drift4.out,-5,x,-,0.9,four,\n");
+    assert!(e.contains(&format!(":{n}")) && e.contains("four"), "{e}");
+}

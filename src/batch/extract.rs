@@ -321,16 +321,34 @@ pub(super) fn extract(
     let mut v_cfd = [0.0; 3];
     v_cfd[case.axis] = case.direction as f64 * case.speed_mps;
     let v_b = frame.to_body(v_cfd);
-    let velocity = match cfg.velocity {
+    let mut velocity = match cfg.velocity {
         VelocityMeaning::Inflow => v_b.map(|v| if v == 0.0 { 0.0 } else { -v }),
         VelocityMeaning::Body => v_b,
     };
+    let mut rates = [0.0; 3];
+    if case.motion.is_combined() {
+        // The row's inflow is the forward motion: it must be ahead along body x.
+        if !(velocity[0] > 0.0 && velocity[1] == 0.0 && velocity[2] == 0.0) {
+            return Err(Error::invalid(
+                dir.join("cases.csv"),
+                Some(case.line),
+                format!(
+                    "a combined-motion run ({}) needs its axis and direction to be the forward motion (body u > 0), found body velocity {velocity:?} from axis {}{}",
+                    case.motion.describe(),
+                    ["x", "y", "z"][case.axis],
+                    if case.direction > 0 { "+" } else { "-" }
+                ),
+            ));
+        }
+        (velocity, rates) = case.motion.velocity(case.speed_mps);
+    }
     let measured = std::array::from_fn(|i| cfg.is_measured(ForceComponent::ALL[i]));
     Ok(Sample {
         case,
         format,
         inputs,
         velocity,
+        rates,
         tau: body.0,
         uncertainty: body.1,
         precision,

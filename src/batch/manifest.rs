@@ -2,6 +2,18 @@
 //! `axis` and `direction` give the inflow at the CFD inlet, in the CFD frame (or the body
 //! velocity, when `batch.toml` says `velocity = "body"`). `file` is relative to the batch
 //! folder and must stay inside it.
+//!
+//! Combined-motion runs add any of four optional columns (empty or absent: 0):
+//! `drift_deg` (drift angle beta = atan2(v, u), positive when the robot moves to starboard
+//! through the water), `attack_deg` (angle of attack alpha = atan2(w, u), positive when it
+//! moves down), `yaw_rate_rad_s` and `pitch_rate_rad_s` (a rotating reference frame at r or
+//! q: the CFD rotating-arm test). Their `axis`, `direction` and `speed_mps` give the forward
+//! motion at the resultant speed U, so the body velocity is
+//! `u = U cos(alpha) cos(beta)`, `v = U sin(beta)`, `w = U sin(alpha) cos(beta)`. Fluent
+//! reports a rotating-frame run's forces in the rotating frame, which for a steady turn is
+//! the body frame. They are read like every run, through the batch's CFD-to-body axes, about
+//! the run's moment centre moved to CO. Such runs are not single-axis runs: the damping fits
+//! leave them out.
 
 use super::files::DirIndex;
 use crate::error::{Error, Result};
@@ -44,6 +56,55 @@ impl CaseKey {
     }
 }
 
+/// The combined motion of a run: drift, angle of attack and rotation rates (all 0 for a
+/// single-axis run).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Motion {
+    /// Drift angle beta, degrees (positive: moving to starboard through the water).
+    pub drift_deg: f64,
+    /// Angle of attack alpha, degrees (positive: moving down through the water).
+    pub attack_deg: f64,
+    /// Yaw rate r of a rotating reference frame, rad/s.
+    pub yaw_rate_rad_s: f64,
+    /// Pitch rate q of a rotating reference frame, rad/s.
+    pub pitch_rate_rad_s: f64,
+}
+
+impl Motion {
+    /// Whether anything beyond the single-axis inflow is set.
+    pub fn is_combined(&self) -> bool {
+        *self != Motion::default()
+    }
+    /// Body velocity `[u v w]` (m/s) at resultant speed `speed` (m/s) and rates `[p q r]`
+    /// (rad/s).
+    pub fn velocity(&self, speed: f64) -> ([f64; 3], [f64; 3]) {
+        let (b, a) = (self.drift_deg.to_radians(), self.attack_deg.to_radians());
+        (
+            [
+                speed * a.cos() * b.cos(),
+                speed * b.sin(),
+                speed * a.sin() * b.cos(),
+            ],
+            [0.0, self.pitch_rate_rad_s, self.yaw_rate_rad_s],
+        )
+    }
+    /// `drift 4 deg, yaw rate 0.2 rad/s` style description (empty for a single-axis run).
+    pub fn describe(&self) -> String {
+        let mut parts = Vec::new();
+        for (v, what, unit) in [
+            (self.drift_deg, "drift", "deg"),
+            (self.attack_deg, "angle of attack", "deg"),
+            (self.yaw_rate_rad_s, "yaw rate", "rad/s"),
+            (self.pitch_rate_rad_s, "pitch rate", "rad/s"),
+        ] {
+            if v != 0.0 {
+                parts.push(format!("{what} {v} {unit}"));
+            }
+        }
+        parts.join(", ")
+    }
+}
+
 /// One manifest row.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Case {
@@ -62,16 +123,42 @@ pub struct Case {
     pub axis: usize,
     /// +1 or -1.
     pub direction: i8,
-    /// Speed, m/s (positive).
+    /// Speed, m/s (positive; the resultant speed of a combined-motion run).
     pub speed_mps: f64,
+    /// Drift, angle of attack and rotation (all 0 for a single-axis run).
+    pub motion: Motion,
 }
 
 impl Case {
-    /// The grid key.
+    /// The grid key (of the single-axis grid; a combined-motion run shares its forward
+    /// run's key).
     pub fn key(&self) -> CaseKey {
         CaseKey::new(self.rudder_deg, self.axis, self.direction, self.speed_mps)
     }
+
+    /// What tells two runs apart: the key and the combined motion, in micro-units.
+    fn identity(&self) -> (CaseKey, [i64; 4]) {
+        let m = &self.motion;
+        let q = |v: f64| (v * 1e6).round() as i64;
+        (
+            self.key(),
+            [
+                q(m.drift_deg),
+                q(m.attack_deg),
+                q(m.yaw_rate_rad_s),
+                q(m.pitch_rate_rad_s),
+            ],
+        )
+    }
 }
+
+/// The optional combined-motion columns, in [`Motion`]'s order.
+const MOTION_COLUMNS: [&str; 4] = [
+    "drift_deg",
+    "attack_deg",
+    "yaw_rate_rad_s",
+    "pitch_rate_rad_s",
+];
 
 const COLUMNS: [&str; 5] = ["file", "rudder_deg", "axis", "direction", "speed_mps"];
 
@@ -121,9 +208,11 @@ pub fn parse_with(text: &str, path: &Path, dir: &Path, index: &mut DirIndex) -> 
         .flexible(true)
         .from_reader(text.as_bytes());
     let (headers, col) = header_columns(&mut rdr, path)?;
+    let motion_col: [Option<usize>; 4] =
+        MOTION_COLUMNS.map(|name| headers.iter().position(|h| h == name));
     let canon_dir = dir.canonicalize().map_err(|e| Error::io(dir, e))?;
     let mut cases: Vec<Case> = Vec::new();
-    let mut seen_key: HashMap<CaseKey, usize> = HashMap::new();
+    let mut seen_key: HashMap<(CaseKey, [i64; 4]), usize> = HashMap::new();
     let mut seen_file: HashMap<PathBuf, usize> = HashMap::new();
     for rec in rdr.records() {
         let rec = rec.map_err(|e| {
@@ -143,6 +232,7 @@ pub fn parse_with(text: &str, path: &Path, dir: &Path, index: &mut DirIndex) -> 
             ));
         }
         let row = row_fields(&rec, headers.len(), &col, path, line)?;
+        let motion = motion_fields(&rec, &motion_col, path, line)?;
         let files = index.resolve(dir, &row.file, path, line)?;
         let canons = regular_files_inside(&files, dir, &canon_dir, path, line)?;
         let case = Case {
@@ -154,14 +244,21 @@ pub fn parse_with(text: &str, path: &Path, dir: &Path, index: &mut DirIndex) -> 
             axis: row.axis,
             direction: row.direction,
             speed_mps: row.speed_mps,
+            motion,
         };
-        if let Some(prev) = seen_key.insert(case.key(), line) {
+        if let Some(prev) = seen_key.insert(case.identity(), line) {
+            let m = case.motion.describe();
             return Err(Error::invalid(
                 path,
                 Some(line),
                 format!(
-                    "duplicate run: {} is already on line {prev}",
-                    case.key().describe()
+                    "duplicate run: {}{} is already on line {prev}",
+                    case.key().describe(),
+                    if m.is_empty() {
+                        String::new()
+                    } else {
+                        format!(", {m}")
+                    }
                 ),
             ));
         }
@@ -287,6 +384,39 @@ fn row_fields(
         axis,
         direction,
         speed_mps,
+    })
+}
+
+/// The combined-motion fields of record `rec` (absent columns and empty cells are 0):
+/// finite, angles within +-90 degrees (exclusive).
+fn motion_fields(
+    rec: &csv::StringRecord,
+    col: &[Option<usize>; 4],
+    path: &Path,
+    line: usize,
+) -> Result<Motion> {
+    let mut v = [0.0; 4];
+    for (k, c) in col.iter().enumerate() {
+        let Some(text) = c.and_then(|c| rec.get(c)).filter(|t| !t.is_empty()) else {
+            continue;
+        };
+        v[k] = crate::error::parse_f64(text, path, line)?;
+        if k < 2 && v[k].abs() >= 90.0 {
+            return Err(Error::invalid(
+                path,
+                Some(line),
+                format!(
+                    "{} must be within +-90 degrees (exclusive), found {}",
+                    MOTION_COLUMNS[k], v[k]
+                ),
+            ));
+        }
+    }
+    Ok(Motion {
+        drift_deg: v[0],
+        attack_deg: v[1],
+        yaw_rate_rad_s: v[2],
+        pitch_rate_rad_s: v[3],
     })
 }
 

@@ -94,6 +94,8 @@ pub struct Sample {
     pub inputs: Vec<InputFile>,
     /// Body velocity relative to the water `[u v w]`, m/s, body frame.
     pub velocity: Vec3,
+    /// Body rotation rates `[p q r]`, rad/s (0 but for rotating-frame runs).
+    pub rates: Vec3,
     /// Converged `[X Y Z K M N]`, N and N m, body frame about CO (0 where not measured).
     pub tau: [f64; 6],
     /// Standard uncertainty of each converged value (autocorrelation-corrected standard
@@ -264,7 +266,12 @@ pub fn check_grid(cases: &[Case], cfg: &BatchConfig) -> GridReport {
             }
         }
     }
-    let have: BTreeSet<CaseKey> = cases.iter().map(|c| c.key()).collect();
+    // The grid is the single-axis runs'; combined-motion runs are beside it.
+    let have: BTreeSet<CaseKey> = cases
+        .iter()
+        .filter(|c| !c.motion.is_combined())
+        .map(|c| c.key())
+        .collect();
     GridReport {
         missing: expected.difference(&have).copied().collect(),
         extra: have.difference(&expected).copied().collect(),

@@ -12,7 +12,8 @@ fn polars_err(path: &Path, e: PolarsError) -> Error {
     Error::format(path, None, format!("samples table: {e}"))
 }
 
-/// Build the samples table of a batch: case keys, body velocity `u v w` (m/s), converged
+/// Build the samples table of a batch: case keys, body velocity `u v w` (m/s) (and, when a
+/// run has combined motion, the rates `p q r` (rad/s), `drift_deg` and `attack_deg`), converged
 /// `X Y Z K M N` (N, N m; body frame about CO), status, diagnostics per raw CFD component
 /// (`<c>_std`, `<c>_half_range`, `<c>_drift`, `<c>_n`, window `<c>_start`, effective
 /// samples `<c>_n_eff`, trend `<c>_trend_t`), the uncertainties `u_X` .. `u_N` (N, N m),
@@ -30,6 +31,14 @@ pub fn samples_frame(samples: &[Sample]) -> PolarsResult<DataFrame> {
     ];
     for (i, n) in ["u", "v", "w"].iter().enumerate() {
         cols.push(real(s, n, |x| x.velocity[i]));
+    }
+    // Rotation rates only when a run has them: a single-axis table keeps its columns.
+    if s.iter().any(|x| x.case.motion.is_combined()) {
+        for (i, n) in ["p", "q", "r"].iter().enumerate() {
+            cols.push(real(s, n, |x| x.rates[i]));
+        }
+        cols.push(real(s, "drift_deg", |x| x.case.motion.drift_deg));
+        cols.push(real(s, "attack_deg", |x| x.case.motion.attack_deg));
     }
     for (i, n) in hydrosim::frame::FORCE_NAMES.iter().enumerate() {
         cols.push(real(s, n, |x| x.tau[i]));

@@ -87,6 +87,14 @@ pub fn group(batch: &Batch, excluded: &mut Vec<String>) -> Result<Groups> {
             excluded.push(format!("{} ({})", s.case.file, s.status.name()));
             continue;
         }
+        if s.case.motion.is_combined() {
+            excluded.push(format!(
+                "{} (combined motion: {}; not a single-axis run, and manoeuvring derivatives are not fitted yet)",
+                s.case.file,
+                s.case.motion.describe()
+            ));
+            continue;
+        }
         let nz: Vec<usize> = (0..3).filter(|&k| s.velocity[k] != 0.0).collect();
         let [j] = nz[..] else {
             return Err(Error::invalid(
