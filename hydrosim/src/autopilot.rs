@@ -104,7 +104,7 @@ impl HeadingGains {
 }
 
 /// Resolved depth gains (see the module doc).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct DepthGains {
     /// Pump rate per m of depth error, kg/s/m.
     pub kp: f64,

@@ -1,7 +1,7 @@
 //! The autopilots inside the model: the actuator rates they command from the state, and the
 //! heading gains designed from the model itself.
 
-use super::{Commands, Model, SimError};
+use super::{Commands, Model};
 use crate::autopilot::{angle_error, AutopilotSettings, DepthGains, HeadingGains};
 use crate::dynamics;
 use crate::state::State;
@@ -18,56 +18,64 @@ pub(super) struct Rates {
 /// The resolved autopilots of a model.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Autopilots {
-    /// The scenario's settings (depth and pitch gains).
+    /// The scenario's settings (pitch gains).
     pub settings: AutopilotSettings,
-    /// The heading gains (designed from the model unless the scenario gives them).
-    pub heading: HeadingGains,
+    /// The heading gains (designed from the model unless the scenario gives them), or why
+    /// there are none (a rudder that makes no yaw moment; a model that cannot be evaluated
+    /// at the design speed).
+    pub heading: Result<HeadingGains, String>,
     /// The depth gains (designed from the model's heave mass).
     pub depth: DepthGains,
 }
 
 impl Model {
-    /// Design the heading gains at straight running at the design speed: `I = m_66`, `N_r'`
-    /// and `N_delta` from the model's own forces by central differences (`N_delta` over
-    /// half the rudder's travel).
-    pub(super) fn design_autopilot(
-        &self,
-        settings: &AutopilotSettings,
-        y0: &State,
-    ) -> Result<Autopilots, SimError> {
+    /// The state the autopilots are designed at: straight running at the design speed.
+    fn design_state(settings: &AutopilotSettings, y0: &State) -> State {
         let mut y = *y0;
         y.velocity = [settings.design_speed_m_s, 0.0, 0.0, 0.0, 0.0, 0.0];
         y.rudder_rad = 0.0;
-        let mp = self.robot.mass_properties(y.ballast_kg, y.battery_x_m);
+        y
+    }
+
+    /// Depth gains for the heave mass (rigid body plus added mass) at `y0`.
+    pub(super) fn design_depth(&self, settings: &AutopilotSettings, y0: &State) -> DepthGains {
+        let mp = self.robot.mass_properties(y0.ballast_kg, y0.battery_x_m);
         let m_rb = dynamics::rigid_body_mass(mp.mass, mp.cog, mp.inertia);
-        let inertia = m_rb[5][5] + self.added_mass[5][5];
-        let depth = DepthGains::design(
+        DepthGains::design(
             settings.depth_bandwidth_rad_s,
             m_rb[2][2] + self.added_mass[2][2],
             self.robot.gravity_m_s2,
-        );
+        )
+    }
+
+    /// Design the heading gains at straight running at the design speed: `I = m_66`, `N_r'`
+    /// and `N_delta` from the model's own forces by central differences (`N_delta` over
+    /// half the rudder's travel).
+    pub(super) fn design_heading(
+        &self,
+        settings: &AutopilotSettings,
+        y0: &State,
+    ) -> Result<HeadingGains, String> {
+        let y = Self::design_state(settings, y0);
+        let mp = self.robot.mass_properties(y.ballast_kg, y.battery_x_m);
+        let m_rb = dynamics::rigid_body_mass(mp.mass, mp.cog, mp.inertia);
+        let inertia = m_rb[5][5] + self.added_mass[5][5];
         let h = 1e-6;
-        let n_of = |dr: f64, dd: f64| -> Result<f64, SimError> {
+        let n_of = |dr: f64, dd: f64| -> Result<f64, String> {
             let mut s = y;
             s.velocity[5] += dr;
             s.rudder_rad += dd;
-            Ok(self.manoeuvring_forces(&s)?[5])
+            Ok(self.manoeuvring_forces(&s).map_err(|e| e.to_string())?[5])
         };
         let n_r = (n_of(h, 0.0)? - n_of(-h, 0.0)?) / (2.0 * h);
         // The rudder's slope over half its travel: a fitted file's zero-rudder set need not
         // vanish, and its mirror image jumps at 0, so a tiny step would measure the jump.
         let d = 0.5 * self.robot.rudder_limit_deg.to_radians();
         let n_delta = (n_of(0.0, d)? - n_of(0.0, -d)?) / (2.0 * d);
-        if n_delta.abs() < 1e-9 {
-            return Err(SimError::Coefficients(
-                "the rudder makes no yaw moment at the autopilot's design speed".into(),
-            ));
+        if n_delta.is_nan() || n_delta.abs() < 1e-9 {
+            return Err("the rudder makes no yaw moment at the design speed".into());
         }
-        Ok(Autopilots {
-            settings: settings.clone(),
-            heading: HeadingGains::design(settings, inertia, n_r, n_delta),
-            depth,
-        })
+        Ok(HeadingGains::design(settings, inertia, n_r, n_delta))
     }
 
     /// The actuator rates at state `y`: the events' rates, or the autopilots' where they
@@ -85,8 +93,8 @@ impl Model {
         }
         let euler = dynamics::euler(&dynamics::rotation(&y.attitude));
         let nu = y.velocity;
-        if let Some(psi_d) = c.heading_rad {
-            let g = &self.autopilot.heading;
+        // Model::new refuses heading events without heading gains.
+        if let (Some(psi_d), Ok(g)) = (c.heading_rad, &self.autopilot.heading) {
             let limit = r.rudder_limit_deg.to_radians();
             let e = angle_error(euler[2], psi_d);
             let (cmd, saturated) = g.command(e, y.heading_error_integral, nu[5], limit);

@@ -206,25 +206,18 @@ impl Model {
             restoring,
             autopilot: Autopilots {
                 settings: s.autopilot.clone(),
-                heading: crate::autopilot::HeadingGains {
-                    kp: 0.0,
-                    ki: 0.0,
-                    kd: 0.0,
-                    servo_time_s: s.autopilot.servo_time_s,
-                },
-                depth: crate::autopilot::DepthGains {
-                    kp: 0.0,
-                    kd: 0.0,
-                    kw: 0.0,
-                },
+                heading: Err("not designed yet".into()),
+                depth: crate::autopilot::DepthGains::default(),
             },
         };
+        let y0 = initial_state(s);
+        model.autopilot.depth = model.design_depth(&s.autopilot, &y0);
+        model.autopilot.heading = model.design_heading(&s.autopilot, &y0);
         // Only a scenario that steers by heading needs a rudder that turns the robot.
-        let steers = s.events.iter().any(|e| e.action == Action::Heading);
-        match model.design_autopilot(&s.autopilot, &initial_state(s)) {
-            Ok(a) => model.autopilot = a,
-            Err(e) if steers => return Err(e),
-            Err(_) => {}
+        if let Err(why) = &model.autopilot.heading {
+            if s.events.iter().any(|e| e.action == Action::Heading) {
+                return Err(SimError::Coefficients(format!("heading autopilot: {why}")));
+            }
         }
         Ok(model)
     }

@@ -185,8 +185,36 @@ fn the_heading_autopilot_turns_90_degrees_at_1_m_s_and_settles() {
 
 #[test]
 fn the_depth_and_pitch_holds_take_the_robot_to_1_m_level() {
+    depth_and_pitch_hold(hydrosim::robot::Robot::default());
+}
+
+#[test]
+fn a_robot_without_a_rudder_still_holds_depth_and_cannot_steer_by_heading() {
+    // No rudder travel: no heading autopilot can be designed, the depth hold still is.
+    let robot = hydrosim::robot::Robot {
+        rudder_limit_deg: 0.0,
+        ..Default::default()
+    };
+    depth_and_pitch_hold(robot.clone());
+    let s = Scenario {
+        robot,
+        events: vec![event(0.0, hydrosim::scenario::Action::Heading, 10.0)],
+        ..Scenario::default()
+    };
+    let e = Model::new(&s, Some(coefficients()))
+        .err()
+        .map(|e| e.to_string());
+    assert!(
+        e.as_deref()
+            .is_some_and(|e| e.contains("heading autopilot") && e.contains("no yaw moment")),
+        "{e:?}"
+    );
+}
+
+fn depth_and_pitch_hold(robot: hydrosim::robot::Robot) {
     use hydrosim::scenario::{Action, Initial};
     let s = Scenario {
+        robot,
         duration_s: 600.0,
         initial: Initial {
             position_m: [0.0, 0.0, 0.057],
