@@ -109,6 +109,22 @@ fn clip_wet(t: [[f64; 3]; 3], z0: f64, out: &mut Vec<[[f64; 3]; 3]>) {
 
 /// Hydrostatics of `mesh` at every depth of `z0` (ascending grid) for one attitude.
 pub fn column(mesh: &Mesh, att: &Attitude, z0: &GridAxis) -> Vec<MeshBuoyancy> {
+    column_with_floor(mesh, att, z0, waterplane_floor(mesh))
+}
+
+/// The waterplane area below which a body counts as clear of the surface (fully wet or
+/// dry: the wet facets' `N_z` then cancel to rounding), m^2.
+pub fn waterplane_floor(mesh: &Mesh) -> f64 {
+    1e-10 * mesh.surface_area()
+}
+
+/// [`column`] with the waterplane floor computed once for all attitudes.
+pub fn column_with_floor(
+    mesh: &Mesh,
+    att: &Attitude,
+    z0: &GridAxis,
+    area_floor: f64,
+) -> Vec<MeshBuoyancy> {
     let q: Vec<[f64; 3]> = mesh.vertices.iter().map(|&p| att.to_world(p)).collect();
     let tri = |f: usize| mesh.facets[f].map(|i| q[i as usize]);
     let nf = mesh.facets.len();
@@ -126,7 +142,6 @@ pub fn column(mesh: &Mesh, att: &Attitude, z0: &GridAxis) -> Vec<MeshBuoyancy> {
     by_enter.sort_unstable_by(|&i, &j| enter[i as usize].total_cmp(&enter[j as usize]));
     let mut by_full: Vec<u32> = (0..nf as u32).collect();
     by_full.sort_unstable_by(|&i, &j| full[i as usize].total_cmp(&full[j as usize]));
-    let area_floor = 1e-10 * mesh.surface_area();
     let (mut pe, mut pf) = (0, 0);
     let mut wet = Coefficients::default();
     let mut cut: Vec<u32> = Vec::new();

@@ -72,6 +72,7 @@ impl MeshTable {
         let attitudes: Vec<(usize, usize)> =
             (0..nt).flat_map(|j| (0..nh).map(move |k| (j, k))).collect();
         let threads = threads.clamp(1, attitudes.len().max(1));
+        let floor = sweep::waterplane_floor(mesh);
         let columns: Vec<Vec<(usize, Vec<super::MeshBuoyancy>)>> = std::thread::scope(|s| {
             let handles: Vec<_> = (0..threads)
                 .map(|w| {
@@ -87,7 +88,7 @@ impl MeshTable {
                                     theta_deg.at(j).to_radians(),
                                     heel_deg.at(k).to_radians(),
                                 );
-                                (a, sweep::column(mesh, &att, &z0))
+                                (a, sweep::column_with_floor(mesh, &att, &z0, floor))
                             })
                             .collect()
                     })
