@@ -36,6 +36,10 @@ impl GridAxis {
     pub fn end(&self) -> f64 {
         self.at(self.n - 1)
     }
+    /// `-0.604 to 0.604 m (1209)` style description, in `unit`.
+    pub fn describe(&self, unit: &str) -> String {
+        format!("{} to {} {unit} ({})", self.start, self.end(), self.n)
+    }
     /// Cell index and weight of `v`, clamped to the axis (saturation).
     fn locate(&self, v: f64) -> (usize, f64) {
         let u = ((v - self.start) / self.step).clamp(0.0, (self.n - 1) as f64);

@@ -37,14 +37,10 @@ pub(super) fn buoyancy(
     let csv = json.with_extension("csv");
     tables::write_table(&table, &json, Some(&csv))?;
     println!(
-        "buoyancy table of {}: depth {} to {} m ({} rows), pitch {} to {} deg ({} columns); {}",
+        "buoyancy table of {}: depth {}, pitch {}; {}",
         h.name,
-        z.start,
-        z.end(),
-        z.n,
-        t.start,
-        t.end(),
-        t.n,
+        z.describe("m"),
+        t.describe("deg"),
         table.method
     );
     println!(
@@ -145,16 +141,10 @@ pub(super) fn buoyancy_mesh(path: &Path, o: MeshTableOptions) -> crate::Result<(
         s.surface_area
     );
     println!(
-        "buoyancy table: depth {} to {} m ({}), pitch {} to {} deg ({}), heel {} to {} deg ({}): {} poses in {:.2} s on {} threads\n  {}\n  {}",
-        z.start,
-        z.end(),
-        z.n,
-        t.start,
-        t.end(),
-        t.n,
-        heel.start,
-        heel.end(),
-        heel.n,
+        "buoyancy table: depth {}, pitch {}, heel {}: {} poses in {:.2} s on {} threads\n  {}\n  {}",
+        z.describe("m"),
+        t.describe("deg"),
+        heel.describe("deg"),
         z.n * t.n * heel.n,
         secs,
         threads,

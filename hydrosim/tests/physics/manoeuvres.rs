@@ -7,7 +7,6 @@ use hydrosim::manoeuvres::{self, Manoeuvre};
 use hydrosim::scenario::Scenario;
 use hydrosim::sim::{Forces, Model, Row, Trajectory};
 use hydrosim::state::State;
-use std::f64::consts::PI;
 use std::path::PathBuf;
 
 fn coefficients() -> CoefficientFile {
@@ -81,41 +80,27 @@ fn run(s: &Scenario) -> Trajectory {
 
 #[test]
 fn port_and_starboard_turning_circles_mirror_and_the_steady_turn_is_a_circle() {
-    let (tc, _) = (0..2)
-        .map(|k| {
-            let d = if k == 0 { 10.0 } else { -10.0 };
-            let s = Manoeuvre::TurningCircle { rudder_deg: d }.scenario(&base(), 30.0, 300.0);
-            let tc = manoeuvres::turning_circle(&run(&s), 30.0).unwrap();
-            println!("turning circle at {d} deg: {tc:?}");
-            (tc, d)
-        })
-        .fold(
-            (None::<manoeuvres::TurningCircle>, 0.0),
-            |(prev, _), (tc, d)| {
-                if let Some(p) = prev {
-                    // The robot is port/starboard symmetric but for its rudder below the axis:
-                    // the two circles agree closely.
-                    assert!(
-                        (p.steady_diameter - tc.steady_diameter).abs() < 0.02 * p.steady_diameter
-                    );
-                    assert!(
-                        (p.tactical_diameter.unwrap() - tc.tactical_diameter.unwrap()).abs()
-                            < 0.05 * p.tactical_diameter.unwrap()
-                    );
-                    assert!(p.yaw_rate * tc.yaw_rate < 0.0);
-                }
-                (Some(tc), d)
-            },
-        );
-    let tc = tc.unwrap();
-    // A slow, wide turn: the tactical diameter is about the steady diameter.
-    assert!(
-        (tc.tactical_diameter.unwrap() / tc.steady_diameter - 1.0).abs() < 0.25,
-        "{tc:?}"
+    let circle = |d: f64| {
+        let s = Manoeuvre::TurningCircle { rudder_deg: d }.scenario(&base(), 30.0, 300.0);
+        let tc = manoeuvres::turning_circle(&run(&s), 30.0).unwrap();
+        println!("turning circle at {d} deg: {tc:?}");
+        tc
+    };
+    let (stbd, port) = (circle(10.0), circle(-10.0));
+    // The robot is port/starboard symmetric but for its rudder below the axis: the two
+    // circles agree closely and turn opposite ways.
+    let (ds, dp) = (
+        stbd.tactical_diameter.unwrap(),
+        port.tactical_diameter.unwrap(),
     );
+    assert!((stbd.steady_diameter - port.steady_diameter).abs() < 0.02 * stbd.steady_diameter);
+    assert!((ds - dp).abs() < 0.05 * ds, "{ds} {dp}");
+    assert!(stbd.yaw_rate > 0.0 && port.yaw_rate < 0.0);
+    // A slow, wide turn: the tactical diameter is about the steady diameter.
+    assert!((ds / stbd.steady_diameter - 1.0).abs() < 0.25, "{stbd:?}");
     assert!(
-        tc.advance.unwrap() > 0.0 && tc.speed_loss > 0.0 && tc.speed_loss < 0.2,
-        "{tc:?}"
+        stbd.advance.unwrap() > 0.0 && stbd.speed_loss > 0.0 && stbd.speed_loss < 0.2,
+        "{stbd:?}"
     );
 }
 
@@ -160,7 +145,6 @@ fn the_pull_out_tells_the_stable_robot_from_the_unstable_one() {
     println!("residual yaw rate after the pull-out: {stable:.2e} rad/s (default), {hoerner:.3} rad/s (Hoerner)");
     assert!(stable.abs() < 1e-3, "{stable}");
     assert!(hoerner.abs() > 0.3, "{hoerner}");
-    let _ = PI;
 }
 
 #[test]
