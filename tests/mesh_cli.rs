@@ -249,3 +249,35 @@ fn end_depth(dir: &std::path::Path, name: &str, o: &std::process::Output) -> f64
         .to_string();
     last.parse::<f64>().unwrap()
 }
+
+#[test]
+fn a_real_cad_export_is_welded_closed_and_refused_for_its_overlapping_parts() {
+    // UUV Simulator's RexROV hull (tests/fixtures/rexrov-stl/README.md): closed and
+    // oriented once welded, but two of its parts cross (checked outside hydrofit).
+    let p = crate::root().join("tests/fixtures/rexrov-stl/RexROV_no_props.stl");
+    let tris = stl::read(&p).unwrap();
+    assert_eq!(tris.len(), 288);
+    let m = Mesh::from_triangles(&tris);
+    assert_eq!(
+        hydrofit::tables::mesh::check(&m),
+        Err(hydrofit::tables::mesh::MeshDefect::SelfIntersecting {
+            facet: 51,
+            other: 141
+        })
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("t.json");
+    let o = hydrofit(&[
+        "buoyancy",
+        "--stl",
+        p.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("facet 51 crosses facet 141"),
+        "{err}"
+    );
+    assert!(err.contains("bytes 2584 to 2634") && !out.exists(), "{err}");
+}
