@@ -110,29 +110,22 @@ fn write_tables(md: &mut String, rows: &[(Manoeuvre, hydrosim::sim::Trajectory)]
     md.push_str("## Turning circles (open loop)\n\n| rudder | approach speed | advance | transfer | tactical diameter | steady turning diameter | drift angle | speed loss | steady yaw rate (rad/s) |\n|---|---|---|---|---|---|---|---|---|\n");
     for (man, tr) in rows {
         if let Manoeuvre::TurningCircle { rudder_deg } = man {
-            match m::turning_circle(tr, APPROACH_S) {
-                Some(t) if t.yaw_rate.abs() > 1e-4 => {
-                    let _ = writeln!(
-                        md,
-                        "| {rudder_deg} | {:.3} | {} | {} | {} | {:.2} | {:.2} | {:.1} % | {:.4} |",
-                        t.approach_speed,
-                        opt(t.advance, 2),
-                        opt(t.transfer, 2),
-                        opt(t.tactical_diameter, 2),
-                        t.steady_diameter,
-                        t.drift_deg,
-                        100.0 * t.speed_loss,
-                        t.yaw_rate
-                    );
-                }
-                Some(t) => {
-                    let _ = writeln!(
-                        md,
-                        "| {rudder_deg} | {:.3} | runs straight | | | | | | {:.1e} |",
-                        t.approach_speed, t.yaw_rate
-                    );
-                }
-                None => {}
+            // A rudder that turns less than 90 degrees in the run (rudder 0, or a small
+            // asymmetry of a fitted zero-rudder set) shows "not reached" and its slow
+            // steady circle: no threshold decides what counts as straight.
+            if let Some(t) = m::turning_circle(tr, APPROACH_S) {
+                let _ = writeln!(
+                    md,
+                    "| {rudder_deg} | {:.3} | {} | {} | {} | {:.2} | {:.2} | {:.1} % | {:.2e} |",
+                    t.approach_speed,
+                    opt(t.advance, 2),
+                    opt(t.transfer, 2),
+                    opt(t.tactical_diameter, 2),
+                    t.steady_diameter,
+                    t.drift_deg,
+                    100.0 * t.speed_loss,
+                    t.yaw_rate
+                );
             }
         }
     }
