@@ -150,8 +150,9 @@ fn write_tables(md: &mut String, rows: &[(Manoeuvre, hydrosim::sim::Trajectory)]
     md.push_str("\nThe rudder stops at 10 degrees (and the CFD sets at 10), so the 20/20 zig-zag is run as 10/20.\n\n## Pull-out\n\n| rudder during the turn | turn | residual yaw rate (rad/s) |\n|---|---|---|\n");
     for (man, tr) in rows {
         if let Manoeuvre::PullOut { rudder_deg, turn_s } = man {
-            let r = m::residual_yaw_rate(tr, APPROACH_S + turn_s);
-            let _ = writeln!(md, "| {rudder_deg} | {turn_s} s | {r:.2e} |");
+            let r = m::residual_yaw_rate(tr, APPROACH_S + turn_s)
+                .map_or_else(|| "the run ends in the turn".into(), |r| format!("{r:.2e}"));
+            let _ = writeln!(md, "| {rudder_deg} | {turn_s} s | {r} |");
         }
     }
     md.push_str("\nA residual yaw rate of 0 after the rudder returns to 0 is the test of directional stability.\n\n## Heading changes (closed loop, heading autopilot)\n\n| change | overshoot | time to stay within 1 degree |\n|---|---|---|\n");

@@ -270,12 +270,13 @@ pub fn zigzag(tr: &Trajectory, t_e: f64, switch_deg: f64, sign: f64) -> ZigZag {
     }
 }
 
-/// The yaw rate left `settle_s` after the rudder returned to 0 at `t_0` (rad/s), averaged
-/// over the last 10 % of the run: 0 for a directionally stable robot.
-pub fn residual_yaw_rate(tr: &Trajectory, t_0: f64) -> f64 {
-    let rows: Vec<&Row> = tr.rows.iter().filter(|r| r.t >= t_0).collect();
-    let tail = &rows[rows.len() - rows.len() / 10 - 1..];
-    tail.iter().map(|r| r.state.velocity[5]).sum::<f64>() / tail.len() as f64
+/// The yaw rate left after the rudder returned to 0 at `t_0` (rad/s), averaged over the last
+/// 10 % of the rows from `t_0`: 0 for a directionally stable robot. `None` when the run
+/// ends before `t_0`.
+pub fn residual_yaw_rate(tr: &Trajectory, t_0: f64) -> Option<f64> {
+    let rows = after(tr, t_0);
+    let tail = rows.get(rows.len().checked_sub(rows.len() / 10 + 1)?..)?;
+    Some(tail.iter().map(|r| r.state.velocity[5]).sum::<f64>() / tail.len() as f64)
 }
 
 /// What a closed-loop heading change measured.
@@ -313,7 +314,8 @@ pub fn heading_change(tr: &Trajectory, t_e: f64, change_deg: f64) -> HeadingChan
     let settling_time = match last_out {
         Some(k) if k + 1 < rows.len() => Some(rows[k + 1].t - t_e),
         Some(_) => None,
-        None => Some(0.0),
+        // Within 1 degree all along (no rows: nothing measured).
+        None => rows.first().map(|_| 0.0),
     };
     HeadingChange {
         overshoot_deg: overshoot,

@@ -135,7 +135,7 @@ fn the_pull_out_tells_the_stable_robot_from_the_unstable_one() {
             }
             .scenario(&base(), 30.0, 180.0)
         };
-        manoeuvres::residual_yaw_rate(&run(&s), 90.0)
+        manoeuvres::residual_yaw_rate(&run(&s), 90.0).unwrap()
     };
     let stable = pull(LiftSettings::default());
     let hoerner = pull(LiftSettings {
@@ -183,4 +183,20 @@ fn a_drawn_heading_change_has_its_overshoot_and_settling_time() {
     let h = manoeuvres::heading_change(&Trajectory { rows, steps: 0 }, 0.0, 90.0);
     assert!((h.overshoot_deg - 5.0).abs() < 1e-9, "{h:?}");
     assert!((h.settling_time.unwrap() - 14.0).abs() < 0.051, "{h:?}");
+}
+
+#[test]
+fn measurements_of_runs_too_short_for_them_say_so_and_never_panic() {
+    let empty = Trajectory {
+        rows: Vec::new(),
+        steps: 0,
+    };
+    assert_eq!(manoeuvres::residual_yaw_rate(&empty, 0.0), None);
+    assert!(manoeuvres::turning_circle(&empty, 0.0).is_none());
+    let tr = drawn(1.0, 5.0, 0.0);
+    assert_eq!(manoeuvres::residual_yaw_rate(&tr, 1e6), None);
+    let z = manoeuvres::zigzag(&empty, 0.0, 10.0, 1.0);
+    assert!(z.first_overshoot.is_none() && z.initial_turning_time.is_none());
+    let h = manoeuvres::heading_change(&empty, 0.0, 90.0);
+    assert!(h.settling_time.is_none());
 }
