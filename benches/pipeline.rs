@@ -3,7 +3,8 @@
 //! and the fit plots, as separate figures; then the same stages on a 1,200-run batch (ten
 //! example batches of other seeds in one folder, 40 rudder angles) against the 120-run one,
 //! as ratios: the cost must grow with the runs, not faster. And the cost of the manoeuvring
-//! fit: a realistic campaign fitted with and without its 60 combined-motion runs.
+//! fit: a realistic campaign fitted with and without its 60 combined-motion runs, and the
+//! manoeuvring fit alone on 60 and on 600 combined runs (ten campaigns' runs pooled).
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -129,6 +130,7 @@ fn main() {
         with * 1e3,
         with / without
     );
+    manoeuvring_scaling(&mdir, &single);
     // Scaling: 1,200 runs against 120, ingest and fit each.
     let big = big_batch(&std::env::temp_dir().join("hydrofit-bench-1200"), 10);
     let small_ingest = seconds(10, || hydrofit::batch::load(&example).unwrap());
@@ -148,5 +150,54 @@ fn main() {
         small_fit * 1e3,
         big_fit * 1e3,
         big_fit / small_fit
+    );
+}
+
+/// The manoeuvring fit alone (against the single-axis file of `single`) on the 60 combined
+/// runs of the campaign in `mdir` and on 600: those and the combined runs of nine more
+/// realistic campaigns of other seeds (independent noise, the same truth), pooled.
+fn manoeuvring_scaling(mdir: &Path, single: &hydrofit::batch::Batch) {
+    let (file, _) = hydrofit::fit::fit_batch(single).unwrap();
+    let small = hydrofit::batch::load(mdir).unwrap();
+    let mut big = small.clone();
+    for seed in 1..10u64 {
+        let dir = std::env::temp_dir().join(format!("hydrofit-bench-manoeuvring-{seed}"));
+        let _ = std::fs::remove_dir_all(&dir);
+        let opts = hydrofit::synth::SynthOptions {
+            manoeuvring: true,
+            ..hydrofit::synth::SynthOptions::realistic(13 + 100 * seed)
+        };
+        hydrofit::synth::write_batch(&dir, &opts).unwrap();
+        let other = hydrofit::batch::load(&dir).unwrap();
+        big.samples.extend(
+            other
+                .samples
+                .into_iter()
+                .filter(|s| s.case.motion.is_combined())
+                .map(|mut s| {
+                    s.case.file = format!("seed{seed}/{}", s.case.file);
+                    s
+                }),
+        );
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+    let count = |b: &hydrofit::batch::Batch| {
+        b.samples
+            .iter()
+            .filter(|s| s.case.motion.is_combined())
+            .count()
+    };
+    assert_eq!((count(&small), count(&big)), (60, 600));
+    let fit = |b: &hydrofit::batch::Batch| {
+        let mut excluded = Vec::new();
+        hydrofit::fit::manoeuvring::fit_manoeuvring(b, &file, &mut excluded).unwrap()
+    };
+    let t60 = seconds(10, || fit(&small));
+    let t600 = seconds(3, || fit(&big));
+    println!(
+        "manoeuvring fit alone: 60 combined runs {:.1} ms, 600 combined runs {:.1} ms, ratio {:.2}",
+        t60 * 1e3,
+        t600 * 1e3,
+        t600 / t60
     );
 }

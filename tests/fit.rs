@@ -320,7 +320,8 @@ fn dissipativity_qp_matches_the_analytic_solution() {
     let q = x2y / x2x2;
     // Multiplier of the active bound: -(d/dL) of 1/2||X b - y||^2 at (0, q) must be >= 0.
     assert!(x1y - x1x2 * q >= 0.0);
-    let b = fit::dissipative_qp(&nu, &y).unwrap();
+    let rows: Vec<Vec<f64>> = nu.iter().map(|v| vec![*v, v * v.abs()]).collect();
+    let b = fit::estimate::constraints::nonpositive_qp(&rows, &y, None, &[true, true]).unwrap();
     assert!(
         b[0].abs() < 1e-6 && (b[1] - q).abs() < 1e-6 * q.abs(),
         "{b:?} vs (0, {q})"
@@ -332,6 +333,45 @@ fn dissipativity_qp_matches_the_analytic_solution() {
     // A cross term is not constrained.
     let (beta, st) = fit::fit_series(&nu, &y, fit::Term::Cross, &FitConfig::default());
     assert!(!st.constrained && (beta[0] - 2.0).abs() < 1e-9);
+}
+
+#[test]
+fn a_term_held_at_its_bound_keeps_the_unconstrained_standard_error() {
+    // A pushing linear part with scatter: the QP pins L at 0. Its standard error is that of
+    // the ordinary two-term fit, (X'X)^-1_LL s^2, worked out here by hand, never 0.
+    let nu = [0.3, 0.6, 0.9, 1.2, 1.5];
+    let wiggle = [0.02, -0.03, 0.01, 0.025, -0.015];
+    let y: Vec<f64> = nu
+        .iter()
+        .zip(wiggle)
+        .map(|(v, e)| 2.0 * v - 10.0 * v * v + e)
+        .collect();
+    let (beta, st) = fit::fit_series(&nu, &y, fit::Term::Diagonal, &FitConfig::default());
+    assert!(st.constrained && beta[0] == 0.0);
+    let (mut s11, mut s12, mut s22, mut b1, mut b2) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for (v, t) in nu.iter().zip(&y) {
+        let (x1, x2) = (*v, v * v);
+        s11 += x1 * x1;
+        s12 += x1 * x2;
+        s22 += x2 * x2;
+        b1 += x1 * t;
+        b2 += x2 * t;
+    }
+    let det = s11 * s22 - s12 * s12;
+    let (l, q) = ((s22 * b1 - s12 * b2) / det, (s11 * b2 - s12 * b1) / det);
+    assert!(l > 0.0, "the unconstrained L must break the bound: {l}");
+    let rss: f64 = nu
+        .iter()
+        .zip(&y)
+        .map(|(v, t)| (t - l * v - q * v * v).powi(2))
+        .sum();
+    let se_l = (s22 / det * rss / 3.0).sqrt();
+    assert!(se_l > 0.0);
+    assert!(
+        (st.std_error[0] - se_l).abs() < 1e-9 * se_l,
+        "{} against {se_l}",
+        st.std_error[0]
+    );
 }
 
 #[test]
@@ -630,13 +670,15 @@ fn pure_scatter_is_noise_dominated_and_a_clear_trend_is_not() {
 
 #[test]
 fn the_dissipativity_qp_reports_no_solution_on_data_it_cannot_use() {
-    use hydrofit::fit::constraints::dissipative_qp;
+    use hydrofit::fit::estimate::constraints::nonpositive_qp;
+    let rows = |nu: &[f64]| -> Vec<Vec<f64>> { nu.iter().map(|v| vec![*v, v * v.abs()]).collect() };
+    let qp = |nu: &[f64], y: &[f64]| nonpositive_qp(&rows(nu), y, None, &[true, true]);
     // A solvable case first: y = +1 nu^2 (pushing, not dissipative) gives the bound Q = 0.
     let nu = [0.5, 1.0, 1.5];
     let pushing: Vec<f64> = nu.iter().map(|v| v * v).collect();
-    let b = dissipative_qp(&nu, &pushing).unwrap();
+    let b = qp(&nu, &pushing).unwrap();
     assert!(b[0] <= 0.0 && b[1] <= 0.0 && b[1] > -1e-6, "{b:?}");
     // Non-finite data: no solution, and no panic.
-    assert_eq!(dissipative_qp(&nu, &[f64::NAN, 1.0, 2.0]), None);
-    assert_eq!(dissipative_qp(&[f64::INFINITY, 1.0, 2.0], &pushing), None);
+    assert_eq!(qp(&nu, &[f64::NAN, 1.0, 2.0]), None);
+    assert_eq!(qp(&[f64::INFINITY, 1.0, 2.0], &pushing), None);
 }

@@ -296,23 +296,19 @@ fn a_one_series_batch_of_a_real_towing_tank_series_gives_the_ordinary_standard_e
     if beta[0] > 0.0 {
         // The residuary resistance grows faster than u^2, so the unconstrained L is
         // positive (propulsive): the dissipativity constraint fixes L at 0 and the free Q
-        // is ordinary least squares of y = Q u^2, with n - 1 degrees of freedom.
+        // is ordinary least squares of y = Q u^2. The standard errors stay those of the
+        // unconstrained fit (a term held at its bound is not known better for it), never 0.
         assert!(st.constrained, "{st:?}");
         let sxx: f64 = nu.iter().map(|v| v.powi(4)).sum();
         let q = nu.iter().zip(&y).map(|(v, t)| v * v * t).sum::<f64>() / sxx;
-        let rss: f64 = nu
-            .iter()
-            .zip(&y)
-            .map(|(v, t)| (t - q * v * v).powi(2))
-            .sum();
-        let se_q = (rss / (nu.len() as f64 - 1.0) / sxx).sqrt();
         assert_eq!(set.set.linear[0], 0.0);
         assert!((set.set.quadratic[0] - q).abs() < 1e-9 * q.abs());
-        assert!(
-            (st.std_error[1] - se_q).abs() < 0.01 * se_q,
-            "se {} vs {se_q}",
-            st.std_error[1]
-        );
+        for (got, want) in st.std_error.iter().zip(se) {
+            assert!(
+                (got - want).abs() < 0.01 * want && want > 0.0,
+                "se {got} vs {want}"
+            );
+        }
     } else {
         for k in 0..2 {
             let got = [set.set.linear[0], set.set.quadratic[0]][k];

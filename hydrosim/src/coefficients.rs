@@ -76,9 +76,10 @@ pub struct DroppedPoint {
 /// Statistics of the fit of one component of one set.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 pub struct TermStats {
-    /// Standard errors of `[L, Q]`.
+    /// Standard errors of `[L, Q]`. A term held at its dissipativity bound (`constrained`)
+    /// keeps the standard error of the unconstrained fit, never 0.
     pub std_error: [f64; 2],
-    /// Covariance of L and Q.
+    /// Covariance of L and Q (of the unconstrained fit where `constrained`).
     pub cov_lq: f64,
     /// Coefficient of determination (centred), NaN-free: 0 when undefined.
     pub r2: f64,
@@ -110,6 +111,10 @@ pub struct TermStats {
     /// inflated by `sqrt(chi2_dof)`, its own residual scale.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub inconsistent: bool,
+    /// No more points than terms: no outlier and no consistency test was possible, so
+    /// nothing checks the fitted values.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub unverifiable: bool,
 }
 
 /// One run a set was fitted from: the provenance of a point.

@@ -6,16 +6,15 @@
 //!
 //! One room per step:
 //! - [`config`]: the `[fit]` settings of `batch.toml`;
-//! - [`ols`]: least squares with faer's QR, ordinary or weighted, and its statistics;
-//! - [`series`]: one series (one component of one set): the final fit and its statistics;
-//! - [`outliers`]: leave-one-out rejection, the candidate whose removal leaves the best fit
-//!   of the others, dropped past the Bonferroni critical value;
+//! - [`estimate`]: the one estimation engine every fit calls: weighted or generalised least
+//!   squares on any columns (faer's QR), leave-one-out outliers by the hat matrix, sign
+//!   constraints by a clarabel QP, significance and consistency tests;
+//! - [`series`]: one series (one component of one set) as a caller of the engine;
 //! - [`noise`]: the pooled noise model `sigma = floor + relative |tau|` of the batch,
 //!   estimated by maximum likelihood and alternated with the weighted fits;
-//! - [`constraints`]: diagonal terms dissipative, `L <= 0` and `Q <= 0`, by a clarabel QP;
 //! - [`batch`]: grouping by set, every series of every set, direction borrowing;
-//! - [`manoeuvring`]: the combined-motion runs into manoeuvring derivatives, by generalised
-//!   least squares against the single-axis prediction;
+//! - [`manoeuvring`]: the combined-motion runs into manoeuvring derivatives, the engine's
+//!   generalised least squares against the single-axis prediction;
 //! - [`assemble`]: the coefficient file with its analytic parts and provenance;
 //! - [`report`]: the Markdown fit report. The t, F and chi-square distributions are in
 //!   [`crate::stats`].
@@ -23,17 +22,14 @@
 pub mod assemble;
 pub mod batch;
 pub mod config;
-pub mod constraints;
+pub mod estimate;
 pub mod manoeuvring;
 pub mod noise;
-pub mod ols;
-pub mod outliers;
 pub mod report;
 pub mod series;
 
 pub use assemble::{fit_batch, write_coefficients};
 pub use batch::FitSummary;
 pub use config::{FitConfig, QuadraticTerms, Weighting};
-pub use constraints::{dissipative_qp, dissipative_qp_weighted};
 pub use noise::{alternate, estimate_noise, KnownNoise};
 pub use series::{fit_series, fit_series_weighted, Residual, SeriesFit, Term};

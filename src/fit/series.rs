@@ -1,13 +1,14 @@
-//! The fit of one series (one component of one set, `tau_i = L nu_j + Q nu_j |nu_j|`):
-//! outlier rejection ([`super::outliers`]), the final least-squares fit (ordinary, or
-//! iteratively reweighted with a known noise model), the dissipativity constraint of a
-//! diagonal term ([`super::constraints`]) and the statistics written to the file.
+//! The fit of one series (one component of one set, `tau_i = L nu_j + Q nu_j |nu_j|`) as a
+//! caller of the estimation engine ([`super::estimate`]): outlier rejection, the final fit
+//! (ordinary, or iteratively reweighted with a known noise model), the dissipativity
+//! constraint of a diagonal term and the statistics written to the file.
 
 use super::config::FitConfig;
+use super::estimate::inference::Verdict;
+use super::estimate::loo::{self, KnownModel};
+use super::estimate::{self, constraints, Estimate, PointCovariance};
 use super::noise::KnownNoise;
-use super::{constraints, ols, outliers};
-use crate::stats as dist;
-use hydrosim::coefficients::TermStats;
+use hydrosim::coefficients::{DroppedPoint, TermStats};
 
 /// What a series' term is, which decides how it is fitted.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -45,63 +46,79 @@ pub struct SeriesFit {
     pub residuals: Vec<Residual>,
 }
 
-/// Fit one series by ordinary least squares. A series of one point gives the quadratic
+/// The design row `[nu, nu |nu|]`.
+pub fn design(nu: f64) -> [f64; 2] {
+    [nu, nu * nu.abs()]
+}
+
+/// A set's series, for the engine: velocities, values and the known noise model if any.
+struct SetSeries<'a> {
+    nu: &'a [f64],
+    y: &'a [f64],
+    noise: Option<&'a KnownNoise<'a>>,
+}
+
+impl SetSeries<'_> {
+    /// The ordinary least squares of the points `active`.
+    fn ols(&self, active: &[usize]) -> Option<Estimate> {
+        let (x, y) = self.rows(active);
+        estimate::fit(&x, &y, &PointCovariance::unit(y.len()), f64::INFINITY)
+    }
+
+    fn rows(&self, active: &[usize]) -> (Vec<Vec<f64>>, Vec<f64>) {
+        (
+            active
+                .iter()
+                .map(|&k| design(self.nu[k]).to_vec())
+                .collect(),
+            active.iter().map(|&k| self.y[k]).collect(),
+        )
+    }
+
+    /// Iteratively reweighted least squares of the points `active`, `w = 1 / (sigma^2 + u^2)`
+    /// with `sigma` at the fitted values and `u` the points' own uncertainties, from the
+    /// ordinary fit (four rounds).
+    fn irls(&self, active: &[usize], noise: &KnownNoise) -> Option<Estimate> {
+        let first = self.ols(active)?;
+        let (x, y) = self.rows(active);
+        estimate::reweighted(&x, &y, first.fitted_values(), 4, f64::INFINITY, |at| {
+            let w = active
+                .iter()
+                .zip(at)
+                .map(|(&k, &t)| {
+                    let uk = noise.uncertainty_of(k);
+                    1.0 / ((noise.sigma)(t).powi(2) + uk * uk)
+                })
+                .collect();
+            PointCovariance::weights(w)
+        })
+    }
+}
+
+impl loo::Series for SetSeries<'_> {
+    fn len(&self) -> usize {
+        self.nu.len()
+    }
+
+    fn fit(&self, active: &[usize]) -> Option<Estimate> {
+        match self.noise {
+            Some(m) => self.irls(active, m),
+            None => self.ols(active),
+        }
+    }
+
+    fn own_variance(&self, k: usize, total: f64) -> f64 {
+        self.noise.map_or(0.0, |m| {
+            (m.sigma)(total).powi(2) + m.uncertainty_of(k).powi(2)
+        })
+    }
+}
+
+/// Fit one series by ordinary least squares. A series of one speed gives the quadratic
 /// term alone (L = 0, flagged `fixed_zero`).
 pub fn fit_series(nu: &[f64], y: &[f64], term: Term, cfg: &FitConfig) -> ([f64; 2], TermStats) {
     let f = fit_series_weighted(nu, y, term, cfg, None);
     (f.beta, f.stats)
-}
-
-/// Iteratively reweighted least squares, `w = 1 / (sigma^2 + u^2)` with `sigma` at the
-/// fitted values and `u` the points' own uncertainties, from the ordinary fit: the fit and
-/// its weights.
-pub(super) fn irls(
-    nu: &[f64],
-    y: &[f64],
-    u: &[f64],
-    noise: &KnownNoise,
-) -> Option<(ols::Ols, Vec<f64>)> {
-    let mut fit = ols::fit(nu, y, [true, true], [0.0; 2])?;
-    let mut weights = vec![1.0; nu.len()];
-    for _ in 0..4 {
-        let w: Vec<f64> = nu
-            .iter()
-            .zip(u)
-            .map(|(&v, &uk)| {
-                let d = ols::design(v);
-                1.0 / ((noise.sigma)(d[0] * fit.beta[0] + d[1] * fit.beta[1]).powi(2) + uk * uk)
-            })
-            .collect();
-        fit = ols::fit_weighted(nu, y, Some(&w), [true, true], [0.0; 2])?;
-        weights = w;
-    }
-    Some((fit, weights))
-}
-
-/// p-value of the chi-square test of `L = Q = 0` for a fit with known variances (2 dof:
-/// `exp(-chi2 / 2)`).
-pub(super) fn significance_known(fit: &ols::Ols) -> f64 {
-    let c = fit.xtx_inv;
-    let det = c[0][0] * c[1][1] - c[0][1] * c[1][0];
-    if det.is_nan() || det <= 0.0 {
-        return 1.0;
-    }
-    let [l, q] = fit.beta;
-    let chi2 = (c[1][1] * l * l - 2.0 * c[0][1] * l * q + c[0][0] * q * q) / det;
-    (-0.5 * chi2).exp()
-}
-
-/// p-value of the F test of `L = Q = 0` for a fit of `y` (1 when it cannot be tested).
-pub(super) fn significance(y: &[f64], fit: &ols::Ols) -> f64 {
-    if fit.dof == 0 {
-        return 1.0;
-    }
-    let ss: f64 = y.iter().map(|v| v * v).sum();
-    if fit.rss <= 0.0 {
-        return if ss > 0.0 { 0.0 } else { 1.0 };
-    }
-    let f = ((ss - fit.rss) / 2.0) / (fit.rss / fit.dof as f64);
-    dist::f_upper_p(f, 2.0, fit.dof as f64)
 }
 
 /// A series fixed at 0: nothing fitted, the statistics of the zero model.
@@ -123,17 +140,18 @@ fn fixed_zero(y: &[f64]) -> SeriesFit {
 }
 
 /// One speed cannot separate L from Q: fit the quadratic term alone (L = 0), the report's
-/// drag form, and say so through `fixed_zero`.
-fn single_speed(nu: &[f64], y: &[f64]) -> SeriesFit {
+/// drag form, and say so through `fixed_zero`; Q keeps its standard error.
+fn single_speed(nu: &[f64], y: &[f64], cfg: &FitConfig) -> SeriesFit {
     let mut stats = TermStats {
         n_points: nu.len(),
         ..TermStats::default()
     };
     let mut beta = [0.0; 2];
-    if let Some(q) = ols::fit(nu, y, [false, true], [0.0; 2]) {
+    let x: Vec<Vec<f64>> = nu.iter().map(|&v| vec![design(v)[1]]).collect();
+    if let Some(q) = estimate::fit(&x, y, &PointCovariance::unit(y.len()), f64::INFINITY) {
+        fill_statistics(&mut stats, y, &q, &verdict(&q, &q, cfg), &[false, true]);
         stats.fixed_zero = true;
-        stats.max_residual = q.resid.iter().fold(0.0f64, |a, r| a.max(r.abs()));
-        beta = q.beta;
+        beta = [0.0, q.beta[0]];
     }
     SeriesFit {
         beta,
@@ -143,10 +161,10 @@ fn single_speed(nu: &[f64], y: &[f64]) -> SeriesFit {
 }
 
 /// [`fit_series`] with a known noise model. Outliers are tested against it: a point's
-/// deviation from the other points' weighted fit, over `sqrt(sigma^2 + var(prediction))`,
-/// against the Bonferroni critical value of Student's t with the model's degrees of freedom.
-/// The kept points are fitted by iteratively reweighted least squares and the standard
-/// errors follow from the noise model.
+/// deviation from the other points' weighted fit, over `sqrt(sigma^2 + u^2 +
+/// var(prediction))`, against the Bonferroni critical value of Student's t with the model's
+/// degrees of freedom. The kept points are fitted by iteratively reweighted least squares
+/// and the standard errors follow from the noise model.
 pub fn fit_series_weighted(
     nu: &[f64],
     y: &[f64],
@@ -157,75 +175,102 @@ pub fn fit_series_weighted(
     if term == Term::FixedZero {
         return fixed_zero(y);
     }
-    let Some(full) = ols::fit(nu, y, [true, true], [0.0; 2]) else {
-        return single_speed(nu, y);
+    let series = SetSeries { nu, y, noise };
+    let all: Vec<usize> = (0..nu.len()).collect();
+    let Some(full) = series.ols(&all) else {
+        return single_speed(nu, y, cfg);
     };
     let mut stats = TermStats::default();
-    let active = outliers::reject(nu, y, cfg, noise, &mut stats.dropped);
-    let an: Vec<f64> = active.iter().map(|&i| nu[i]).collect();
-    let ay: Vec<f64> = active.iter().map(|&i| y[i]).collect();
-    let au: Vec<f64> = active
-        .iter()
-        .map(|&i| noise.map_or(0.0, |m| m.uncertainty_of(i)))
+    let known = noise.map(|m| KnownModel {
+        dof: m.dof,
+        family: m.family,
+    });
+    let (active, dropped) = loo::reject(&series, cfg, known, 2);
+    stats.dropped = dropped
+        .into_iter()
+        .map(|d| DroppedPoint {
+            nu: nu[d.index],
+            value: y[d.index],
+            reason: d.reason,
+            t: d.t,
+            rel_deviation: d.rel_deviation,
+        })
         .collect();
-    let (mut fit, weights, p) = match noise.and_then(|m| irls(&an, &ay, &au, m)) {
-        Some((f, w)) => {
-            let p = significance_known(&f);
-            (f, Some(w), p)
-        }
-        None => {
-            let f = ols::fit(&an, &ay, [true, true], [0.0; 2]).unwrap_or(full);
-            let p = significance(&ay, &f);
-            (f, None, p)
-        }
-    };
-    stats.noise_dominated = p > cfg.noise_alpha;
-    let wref = weights.as_deref();
-    if term == Term::Diagonal && cfg.dissipative && (fit.beta[0] > 0.0 || fit.beta[1] > 0.0) {
-        if let Some(f) = constraints::dissipative_refit(&an, &ay, wref) {
+    let (ay, au): (Vec<f64>, Vec<f64>) = active
+        .iter()
+        .map(|&i| (y[i], noise.map_or(0.0, |m| m.uncertainty_of(i))))
+        .unzip();
+    let unconstrained = noise
+        .and_then(|m| series.irls(&active, m))
+        .or_else(|| series.ols(&active))
+        .unwrap_or(full);
+    let mut fit = unconstrained.clone();
+    let mut free = vec![true, true];
+    let breaks = unconstrained.beta.iter().any(|b| *b > 0.0);
+    if term == Term::Diagonal && cfg.dissipative && breaks {
+        let x: Vec<Vec<f64>> = active.iter().map(|&k| design(nu[k]).to_vec()).collect();
+        let bounds = [true, true];
+        if let Some((f, fr)) =
+            constraints::constrained_refit(&x, &ay, &unconstrained.cov, &bounds, f64::INFINITY)
+        {
             fit = f;
+            free = fr;
             stats.constrained = true;
         }
     }
-    fill_statistics(&mut stats, &ay, &fit, cfg);
-    let residuals = an
-        .iter()
-        .zip(&fit.resid)
-        .enumerate()
-        .map(|(k, (&v, &r))| Residual {
-            fitted: ay[k] - r,
-            resid: r,
-            leverage: wref.map_or(1.0, |w| w[k]) * fit.leverage(v),
+    let v = verdict(&fit, &unconstrained, cfg);
+    fill_statistics(&mut stats, &ay, &fit, &v, &free);
+    let residuals = (0..ay.len())
+        .map(|k| Residual {
+            fitted: ay[k] - fit.resid[k],
+            resid: fit.resid[k],
+            leverage: fit.leverage(k),
             run_variance: au[k] * au[k],
         })
         .collect();
+    let (beta, _) = fit.expand(&free);
     SeriesFit {
-        beta: fit.beta,
+        beta: [beta[0], beta[1]],
         stats,
         residuals,
     }
 }
 
-/// The statistics of a final fit of the values `y` kept. A weighted fit whose chi-square is
-/// improbable under its known variances (p below `consistency_alpha`) is flagged
-/// `inconsistent` and its standard errors scaled by `sqrt(chi2 / dof)`.
-fn fill_statistics(stats: &mut TermStats, y: &[f64], fit: &ols::Ols, cfg: &FitConfig) {
+/// The engine's tests of `fit` with the uncertainty of `unconstrained`.
+fn verdict(fit: &Estimate, unconstrained: &Estimate, cfg: &FitConfig) -> Verdict {
+    super::estimate::inference::verdict(fit, unconstrained, cfg.consistency_alpha, cfg.noise_alpha)
+}
+
+/// The statistics of a final fit of the values `y` kept, with the verdict `v` whose
+/// covariance is over the `free` columns of `[L, Q]` (all of them when the verdict's
+/// uncertainty is the unconstrained fit's).
+fn fill_statistics(stats: &mut TermStats, y: &[f64], fit: &Estimate, v: &Verdict, free: &[bool]) {
     let n = y.len();
     let mean = y.iter().sum::<f64>() / n as f64;
     let tss: f64 = y.iter().map(|v| (v - mean) * (v - mean)).sum();
     let rss: f64 = fit.resid.iter().map(|r| r * r).sum();
-    let mut cov = fit.covariance();
-    let mut se = fit.std_errors();
-    stats.chi2_dof = (fit.known_variance && fit.dof > 0).then(|| fit.rss / fit.dof as f64);
-    if let Some(c) = stats.chi2_dof {
-        if dist::chi2_upper_p(fit.rss, fit.dof as f64) < cfg.consistency_alpha {
-            stats.inconsistent = true;
-            se = se.map(|v| v * c.sqrt());
-            cov[0][1] *= c;
+    // The verdict's columns: both when it comes from the unconstrained fit.
+    let cols: Vec<usize> = if v.std_error.len() == 2 {
+        vec![0, 1]
+    } else {
+        (0..2).filter(|&k| free[k]).collect()
+    };
+    let mut se = [0.0; 2];
+    let mut cov_lq = 0.0;
+    for (a, &ca) in cols.iter().enumerate() {
+        se[ca] = v.std_error[a];
+        for (b, &cb) in cols.iter().enumerate() {
+            if (ca, cb) == (0, 1) {
+                cov_lq = v.covariance[a][b];
+            }
         }
     }
-    stats.std_error = [finite(se[0]), finite(se[1])];
-    stats.cov_lq = finite(cov[0][1]);
+    stats.std_error = se;
+    stats.cov_lq = cov_lq;
+    stats.chi2_dof = v.chi2_dof;
+    stats.inconsistent = v.inconsistent;
+    stats.noise_dominated = v.noise_dominated;
+    stats.unverifiable = v.unverifiable;
     stats.r2 = if tss > 0.0 { 1.0 - rss / tss } else { 0.0 };
     stats.rmse = (rss / n as f64).sqrt();
     let y_max = y.iter().fold(0.0f64, |a, v| a.max(v.abs()));
@@ -233,12 +278,4 @@ fn fill_statistics(stats: &mut TermStats, y: &[f64], fit: &ols::Ols, cfg: &FitCo
     stats.max_residual = fit.resid.iter().fold(0.0f64, |a, r| a.max(r.abs()));
     stats.condition = fit.condition;
     stats.n_points = n;
-}
-
-fn finite(v: f64) -> f64 {
-    if v.is_finite() {
-        v
-    } else {
-        0.0
-    }
 }

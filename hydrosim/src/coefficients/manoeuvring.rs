@@ -345,6 +345,9 @@ pub struct DerivativeFit {
     /// The terms together are not significant (at `noise_alpha`): values near 0.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub noise_dominated: bool,
+    /// No more runs than terms: no outlier and no consistency test was possible.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub unverifiable: bool,
     /// Root-mean-square residual, N or N m.
     pub rmse: f64,
     /// Points dropped as outliers.

@@ -4,12 +4,13 @@
 //!
 //! Per plane and component, the run's measured value minus the single-axis prediction
 //! (`CoefficientFile::damping`, the sets and rotational terms at the run's velocity and rudder
-//! angle) is fitted by generalised least squares (`gls`) on the plane's terms, with the same
-//! statistics as the single-axis fits:
+//! angle) is fitted by the estimation engine's generalised least squares
+//! ([`crate::fit::estimate`]) on the plane's terms, with the same statistics as the
+//! single-axis fits:
 //!
 //! - the covariance of the points is the batch's noise model `sigma(tau)^2` (at the fitted
 //!   value, iterated) plus each run's own `u^2`, plus the covariance of the single-axis
-//!   prediction that the runs share (`prediction`). Without a noise model (`weighting =
+//!   prediction that the runs share (`prediction`, as its low-rank factor). Without a noise model (`weighting =
 //!   "none"`, or too few single-axis points) it is ordinary least squares with the variance
 //!   from the residuals;
 //! - outliers by leave-one-out at the fit's `outlier_alpha` (Bonferroni over the combined
@@ -26,22 +27,22 @@
 //! A run whose velocity mixes the two planes (drift and angle of attack together) is left out
 //! with its reason: no cross-plane terms are fitted.
 
-mod gls;
 mod prediction;
 pub mod report;
 mod series;
 
 use super::config::{FitConfig, QuadraticTerms};
 use crate::batch::Batch;
-use crate::stats as dist;
-use gls::Gls;
+use crate::fit::estimate::inference::{nested_p, verdict};
+use crate::fit::estimate::loo::{self, KnownModel};
+use crate::fit::estimate::Estimate;
 use hydrosim::coefficients::manoeuvring::{
-    DerivativeFit, Manoeuvring, ManoeuvringPoint, Plane, PlaneFit, Regressor, TermTest,
+    DerivativeFit, DroppedRun, Manoeuvring, ManoeuvringPoint, Plane, PlaneFit, Regressor, TermTest,
 };
 use hydrosim::coefficients::{CoefficientFile, NoiseModel};
 use hydrosim::frame::ForceComponent;
 use prediction::Gradient;
-use series::Series;
+use series::{Series, Tested};
 
 /// How the section's derivatives were fitted, for the file.
 const METHOD: &str = "generalised least squares of (tau - single-axis prediction) on the plane's terms, pooled over the rudder angles; point covariance: noise model sigma(tau)^2 + the run's own u^2 + the single-axis sets' covariance propagated to the prediction; leave-one-out outliers (Bonferroni over the combined points); optional v|v|, r|r| (w|w|, q|q|) terms tested by likelihood ratio and fitted as [fit] manoeuvring_quadratic says";
@@ -67,24 +68,6 @@ pub(super) struct Context<'a> {
     optional_tests: usize,
 }
 
-/// The p-value of a nested comparison: the larger model's `big` against `small` with `extra`
-/// more terms (likelihood ratio with a known variance, F otherwise).
-fn nested_p(small_chi2: f64, big: &Gls, extra: usize, known: bool) -> f64 {
-    let delta = (small_chi2 - big.chi2).max(0.0);
-    if known {
-        dist::chi2_upper_p(delta, extra as f64)
-    } else if big.dof == 0 || big.chi2 <= 0.0 {
-        if delta > 0.0 {
-            0.0
-        } else {
-            1.0
-        }
-    } else {
-        let f = (delta / extra as f64) / (big.chi2 / big.dof as f64);
-        dist::f_upper_p(f, extra as f64, big.dof as f64)
-    }
-}
-
 /// Fit component `c` of `plane` over `points`; `None` when the runs identify none of its
 /// terms.
 fn fit_component(
@@ -98,12 +81,12 @@ fn fit_component(
     let grads: Vec<&Gradient> = points.iter().map(|p| &p.gradient).collect();
     let series = Series {
         points,
-        i,
+        component: c,
         y: points
             .iter()
             .map(|p| p.record.tau[i] - p.record.single_axis[i])
             .collect(),
-        prediction_cov: prediction::covariance(file, &grads, c),
+        shared: prediction::factor(file, &grads, c),
     };
     let present = |t: &Regressor| points.iter().any(|p| t.value(p.record.nu) != 0.0);
     let base: Vec<Regressor> = plane
@@ -115,19 +98,72 @@ fn fit_component(
     if base.is_empty() || points.len() < base.len() + 1 {
         return None;
     }
-    let mut dropped = Vec::new();
-    let active = series.reject(ctx, (0..points.len()).collect(), &base, &mut dropped);
+    let known = ctx.noise.map(|m| KnownModel {
+        dof: m.dof,
+        family: ctx.family,
+    });
+    let tested_on = Tested {
+        series: &series,
+        ctx,
+        terms: &base,
+    };
+    let (active, drops) = loo::reject(&tested_on, ctx.cfg, known, base.len());
+    let dropped = drops
+        .into_iter()
+        .map(|d| DroppedRun {
+            run: points[d.index].record.run.clone(),
+            value: points[d.index].record.tau[i],
+            prediction: d.prediction,
+            t: d.t,
+            reason: d.reason,
+        })
+        .collect();
+    let (terms, g, tested) = optional_terms(ctx, &series, &active, plane, base, present)?;
+    let v = verdict(&g, &g, ctx.cfg.consistency_alpha, ctx.cfg.noise_alpha);
+    Some(DerivativeFit {
+        component: c,
+        std_error: v.std_error,
+        values: g.beta.clone(),
+        terms,
+        covariance: v.covariance,
+        n_points: active.len(),
+        dof: g.dof,
+        chi2_dof: v.chi2_dof,
+        inconsistent: v.inconsistent,
+        noise_dominated: v.noise_dominated,
+        unverifiable: v.unverifiable,
+        rmse: (g.resid.iter().map(|r| r * r).sum::<f64>() / g.resid.len() as f64).sqrt(),
+        dropped,
+        tested,
+    })
+}
+
+/// The fit of the `active` points on the base terms and the plane's optional terms, each
+/// tested by a nested comparison (both models' residuals under the larger one's covariance)
+/// and kept as `[fit] manoeuvring_quadratic` says: the terms, the fit and the tests.
+fn optional_terms(
+    ctx: &Context,
+    series: &Series,
+    active: &[usize],
+    plane: Plane,
+    base: Vec<Regressor>,
+    present: impl Fn(&Regressor) -> bool,
+) -> Option<(Vec<Regressor>, Estimate, Vec<TermTest>)> {
     let known = ctx.noise.is_some();
     let mut terms = base;
-    let mut current = series.solve(ctx, &active, &terms)?;
+    let mut current = series.solve(ctx, active, &terms)?;
     let mut tested = Vec::new();
-    for &t in plane.optional_terms(c).iter().filter(|t| present(t)) {
+    for &t in plane
+        .optional_terms(series.component)
+        .iter()
+        .filter(|t| present(t))
+    {
         let mut with = terms.clone();
         with.push(t);
-        match series.solve(ctx, &active, &with) {
-            Some(bigger) if bigger.0.dof > 0 => {
-                // Both models' residuals under the larger one's covariance.
-                let p = nested_p(bigger.1.chi2(&current.0.resid), &bigger.0, 1, known);
+        match series.solve(ctx, active, &with) {
+            Some(bigger) if bigger.dof > 0 => {
+                let small = bigger.cov.chi2(&current.resid);
+                let p = nested_p(small, bigger.chi2, bigger.dof, 1, known);
                 let kept = match ctx.cfg.manoeuvring_quadratic {
                     QuadraticTerms::Report => false,
                     QuadraticTerms::Select => p < ctx.cfg.noise_alpha / ctx.optional_tests as f64,
@@ -150,40 +186,7 @@ fn fit_component(
             }),
         }
     }
-    let (g, w, _) = current;
-    let y_active: Vec<f64> = active.iter().map(|&k| series.y[k]).collect();
-    let p = terms.len();
-    let significance = nested_p(w.chi2(&y_active), &g, p, known);
-    let mut scale = if known { 1.0 } else { g.scale() };
-    let chi2_dof = (known && g.dof > 0).then(|| g.chi2 / g.dof as f64);
-    let mut inconsistent = false;
-    if let Some(c2) = chi2_dof {
-        if dist::chi2_upper_p(g.chi2, g.dof as f64) < ctx.cfg.consistency_alpha {
-            inconsistent = true;
-            scale = c2;
-        }
-    }
-    let finite = |v: f64| if v.is_finite() { v } else { 0.0 };
-    let covariance: Vec<Vec<f64>> = g
-        .xtvx_inv
-        .iter()
-        .map(|r| r.iter().map(|v| finite(v * scale)).collect())
-        .collect();
-    Some(DerivativeFit {
-        component: c,
-        std_error: (0..p).map(|k| covariance[k][k].max(0.0).sqrt()).collect(),
-        values: g.beta.clone(),
-        terms,
-        covariance,
-        n_points: active.len(),
-        dof: g.dof,
-        chi2_dof,
-        inconsistent,
-        noise_dominated: significance > ctx.cfg.noise_alpha,
-        rmse: (g.resid.iter().map(|r| r * r).sum::<f64>() / g.resid.len() as f64).sqrt(),
-        dropped,
-        tested,
-    })
+    Some((terms, current, tested))
 }
 
 /// The combined runs of a batch as points against `file`'s single-axis prediction; runs that

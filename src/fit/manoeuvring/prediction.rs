@@ -83,32 +83,36 @@ pub fn set_covariance(file: &CoefficientFile, id: &SetId, c: ForceComponent) -> 
     }
 }
 
-/// `Cov(prediction_k, prediction_l)` of component `c` for every pair of points with
-/// gradients `grads`: `sum_s g_ks' C_s g_ls`.
-pub fn covariance(file: &CoefficientFile, grads: &[&Gradient], c: ForceComponent) -> Vec<Vec<f64>> {
-    let n = grads.len();
-    let mut cov_of: BTreeMap<SetId, [[f64; 2]; 2]> = BTreeMap::new();
+/// The factor `U` of the single-axis prediction's covariance of component `c` between the
+/// points with gradients `grads`: `Cov(prediction_k, prediction_l) = sum_s g_ks' C_s g_ls =
+/// (U U')_kl`, two columns per set (`C_s = F F'` by Cholesky, `U_k = g_ks' F`). A row per
+/// point; the sets' columns in their order.
+pub fn factor(file: &CoefficientFile, grads: &[&Gradient], c: ForceComponent) -> Vec<Vec<f64>> {
+    let mut column: BTreeMap<SetId, usize> = BTreeMap::new();
     for g in grads {
         for id in g.keys() {
-            cov_of
-                .entry(*id)
-                .or_insert_with(|| set_covariance(file, id, c));
+            column.entry(*id).or_insert(0);
         }
     }
-    let mut v = vec![vec![0.0; n]; n];
-    for k in 0..n {
-        for l in k..n {
-            let mut s = 0.0;
-            for (id, a) in grads[k] {
-                if let Some(b) = grads[l].get(id) {
-                    let m = cov_of[id];
-                    s += a[0] * (m[0][0] * b[0] + m[0][1] * b[1])
-                        + a[1] * (m[1][0] * b[0] + m[1][1] * b[1]);
-                }
+    let mut chol: BTreeMap<SetId, [f64; 3]> = BTreeMap::new();
+    for (k, (id, col)) in column.iter_mut().enumerate() {
+        *col = 2 * k;
+        let m = set_covariance(file, id, c);
+        let f11 = m[0][0].max(0.0).sqrt();
+        let f21 = if f11 > 0.0 { m[0][1] / f11 } else { 0.0 };
+        let f22 = (m[1][1] - f21 * f21).max(0.0).sqrt();
+        chol.insert(*id, [f11, f21, f22]);
+    }
+    grads
+        .iter()
+        .map(|g| {
+            let mut row = vec![0.0; 2 * column.len()];
+            for (id, a) in g.iter() {
+                let [f11, f21, f22] = chol[id];
+                row[column[id]] = a[0] * f11 + a[1] * f21;
+                row[column[id] + 1] = a[1] * f22;
             }
-            v[k][l] = s;
-            v[l][k] = s;
-        }
-    }
-    v
+            row
+        })
+        .collect()
 }
