@@ -71,7 +71,7 @@ fn faired_mesh() -> hydrofit::tables::mesh::Mesh {
 /// The report's grid from a 100,000-facet mesh: the sweep on 1 and 2 threads, against
 /// clipping every facet at every pose (timed on a sample of poses and scaled).
 fn mesh_tables() {
-    use hydrofit::tables::mesh::{check, clip, table, Pose};
+    use hydrofit::tables::mesh::{check, table};
     let mesh = faired_mesh();
     let t0 = Instant::now();
     let summary = match check(&mesh) {
@@ -128,6 +128,18 @@ fn mesh_tables() {
         zd.n * td.n,
         t0.elapsed().as_secs_f64()
     );
+    direct_clipping(&mesh, z, t, sweep_2);
+}
+
+/// Direct clipping of `mesh` at 1,000 poses spread over the grid `z` x `t` (every 546th of
+/// the report's grid), one thread, against the sweep's `sweep_2` seconds on two threads.
+fn direct_clipping(
+    mesh: &hydrofit::tables::mesh::Mesh,
+    z: hydrosim::table::GridAxis,
+    t: hydrosim::table::GridAxis,
+    sweep_2: f64,
+) {
+    use hydrofit::tables::mesh::{clip, Pose};
     // Direct clipping: 1,000 poses spread over the grid (every 546th), one thread.
     let n = 1000;
     let t0 = Instant::now();
@@ -140,7 +152,7 @@ fn mesh_tables() {
             theta: t.at(j).to_radians(),
             phi: 0.0,
         };
-        acc += clip::submerged(&mesh, pose).volume;
+        acc += clip::submerged(mesh, pose).volume;
     }
     std::hint::black_box(acc);
     let per_pose = t0.elapsed().as_secs_f64() / n as f64;

@@ -314,3 +314,56 @@ fn manoeuvres_write_their_numbers_the_stability_verdict_and_a_plot_per_run() {
         assert!(dir.path().join(format!("{name}.csv")).exists(), "{name}");
     }
 }
+
+#[test]
+fn a_set_with_no_more_points_than_terms_is_flagged_unverifiable_everywhere() {
+    // Rudder -5, axis x of the example, with the u+ set cut to two of its five speeds: the
+    // two-term fit goes through both points exactly, and nothing can check it.
+    let dir = crate::example_subset("-5", "x", "[grid]\nallow_partial = true\n");
+    let cases = std::fs::read_to_string(dir.path().join("cases.csv")).unwrap();
+    let mut kept = String::from("file,rudder_deg,axis,direction,speed_mps\n");
+    let mut plus = 0;
+    for l in cases.lines().skip(1) {
+        if l.contains(",+,") {
+            plus += 1;
+            if plus > 2 {
+                continue;
+            }
+        }
+        kept.push_str(l);
+        kept.push('\n');
+    }
+    crate::write(dir.path(), "cases.csv", &kept);
+    let out_json = dir.path().join("out.json");
+    let o = hydrofit()
+        .args([
+            "fit",
+            dir.path().to_str().unwrap(),
+            "-o",
+            out_json.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("unverifiable"), "{stdout}");
+    let file = hydrosim::coefficients::CoefficientFile::read(&out_json).unwrap();
+    let flagged: Vec<_> = file
+        .sets
+        .iter()
+        .flat_map(|s| s.stats.iter().map(move |st| (s, st)))
+        .filter(|(_, st)| st.unverifiable)
+        .collect();
+    assert!(!flagged.is_empty());
+    for (s, st) in &flagged {
+        assert_eq!(st.n_points, 2, "{:?}", s.set);
+    }
+    // The five-speed set of the other direction is not.
+    assert!(file
+        .sets
+        .iter()
+        .filter(|s| s.points.len() == 5)
+        .all(|s| s.stats.iter().all(|st| !st.unverifiable)));
+    let report = std::fs::read_to_string(dir.path().join("fit-report.md")).unwrap();
+    assert!(report.contains("## Unverifiable series"), "{report}");
+}

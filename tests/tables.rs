@@ -131,7 +131,10 @@ fn cad_crosscheck_passes_on_closed_forms_and_fails_with_exit_1_on_a_wrong_value(
     let r = crosscheck::against_cad(
         crosscheck::Computed::Quadrature(&Hull::default()),
         &fixture,
-        (1e-12, 1e-12),
+        crosscheck::Tolerance {
+            volume_rel: 1e-12,
+            position_m: 1e-12,
+        },
     )
     .unwrap();
     assert_eq!(r.poses.len(), 11);
@@ -170,7 +173,10 @@ fn cad_crosscheck_passes_on_closed_forms_and_fails_with_exit_1_on_a_wrong_value(
     let e = crosscheck::against_cad(
         crosscheck::Computed::Quadrature(&Hull::default()),
         &bad,
-        (1e-3, 1e-3),
+        crosscheck::Tolerance {
+            volume_rel: 1e-3,
+            position_m: 1e-3,
+        },
     )
     .unwrap_err()
     .to_string();
@@ -193,7 +199,14 @@ fn the_shipped_mesh_is_what_the_tool_writes_and_passes_the_crosscheck() {
         "the shipped mesh is not what `hydrofit buoyancy --write-stl` writes: run `hydrofit run`"
     );
     let body = hydrofit::tables::mesh::load(&shipped).unwrap();
-    let r = crosscheck::against_mesh(&Hull::default(), &body, (2e-4, 1e-4));
+    let r = crosscheck::against_mesh(
+        &Hull::default(),
+        &body,
+        crosscheck::Tolerance {
+            volume_rel: 2e-4,
+            position_m: 1e-4,
+        },
+    );
     assert!(r.failures().is_empty(), "{}", r.summary());
 }
 

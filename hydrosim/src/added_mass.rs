@@ -7,24 +7,12 @@
 //! panel method resolves the flat ends of a cylinder: on the report's hull strip theory puts
 //! m_A11 at a third of the panel method's value and m_A22 and m_A66 8 % and 25 % high.
 
-use crate::coefficients::{AddedMass, AddedMassConvergence};
+pub use crate::coefficients::added_mass::AddedMassMethod;
+use crate::coefficients::added_mass::{AddedMass, AddedMassConvergence};
 use crate::hull::Hull;
 use crate::panel::{self, PanelError, DEFAULT_PANELS};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
-
-/// How the added mass is computed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum AddedMassMethod {
-    /// Axisymmetric potential-flow panel method (ring sources), unbounded fluid.
-    #[default]
-    Panel,
-    /// Strip theory (2-D circle `rho pi r^2` per unit length) for sway, heave, pitch and
-    /// yaw; Lamb's k1 of the prolate spheroid of the hull's length and largest diameter for
-    /// surge.
-    StripTheory,
-}
 
 /// `[added_mass]` of `batch.toml` and of a scenario.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

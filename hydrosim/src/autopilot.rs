@@ -135,6 +135,19 @@ pub fn angle_error(a: f64, b: f64) -> f64 {
     }
 }
 
+/// The resolved autopilots of a model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Autopilots {
+    /// The scenario's settings (pitch gains).
+    pub settings: AutopilotSettings,
+    /// The heading gains (designed from the model unless the scenario gives them), or why
+    /// there are none (a rudder that makes no yaw moment; a model that cannot be evaluated
+    /// at the design speed).
+    pub heading: Result<HeadingGains, String>,
+    /// The depth gains (designed from the model's heave mass).
+    pub depth: DepthGains,
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

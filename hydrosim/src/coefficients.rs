@@ -12,11 +12,12 @@
 //! `tau(delta, nu) = S tau(-delta, S nu)` with `S = diag(1, -1, 1, -1, 1, -1)` (v, p, r and
 //! Y, K, N change sign).
 
+pub mod added_mass;
 mod json;
 pub mod manoeuvring;
 
-pub use crate::added_mass::AddedMassMethod;
 use crate::frame::{Direction, ForceComponent, VelocityAxis};
+pub use added_mass::{AddedMass, AddedMassConvergence, AddedMassMethod};
 pub use manoeuvring::Manoeuvring;
 use serde::{Deserialize, Serialize};
 
@@ -205,42 +206,6 @@ pub struct Rotational {
     pub quadratic: [f64; 3],
     /// Where the values come from.
     pub source: String,
-}
-
-/// Added mass, as stored.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct AddedMass {
-    /// `M_A` (kg, kg m, kg m^2), positive definite, rows/columns u v w p q r, about CO in the
-    /// body frame.
-    pub matrix: [[f64; 6]; 6],
-    /// Where the values come from, in words.
-    pub source: String,
-    /// The method (version 3; files before it used strip theory).
-    #[serde(default = "strip_theory")]
-    pub method: AddedMassMethod,
-    /// The panel method's convergence in panel count (absent for strip theory).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub convergence: Option<AddedMassConvergence>,
-}
-
-fn strip_theory() -> AddedMassMethod {
-    AddedMassMethod::StripTheory
-}
-
-/// How far the panel method's added mass is from converged: the solution at a second, coarser
-/// panel count and the estimated discretisation error of every entry.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct AddedMassConvergence {
-    /// Meridian panels of `matrix`.
-    pub panels: usize,
-    /// Meridian panels of `coarse_matrix` (about half).
-    pub coarse_panels: usize,
-    /// `M_A` at `coarse_panels`, same units as `matrix`.
-    pub coarse_matrix: [[f64; 6]; 6],
-    /// Estimated discretisation error of each entry of `matrix`, `|matrix - coarse_matrix|`
-    /// (see [`crate::panel::PanelAddedMass::error`]), same units.
-    pub error: [[f64; 6]; 6],
 }
 
 /// One input file of the provenance.

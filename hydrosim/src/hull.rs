@@ -309,17 +309,6 @@ impl Hull {
         )
     }
 
-    /// Wetted surface of the fully submerged hull, m^2: the meridian revolved about the axis,
-    /// flat ends and steps included (`2 pi r ds` over 20,000 straight panels of the
-    /// meridian, [`crate::panel::mesh::panels`]: exact for cylinders, cones and flat ends,
-    /// and within about 1e-8 of a curved profile's surface).
-    pub fn wetted_surface(&self) -> f64 {
-        crate::panel::mesh::panels(self, 20_000)
-            .iter()
-            .map(|p| 2.0 * std::f64::consts::PI * p.midpoint()[1] * p.length())
-            .sum()
-    }
-
     /// Largest radius, m.
     pub fn max_radius(&self) -> f64 {
         self.pieces

@@ -19,8 +19,12 @@
 //! angle), [`hull`] (axisymmetric hull profiles; offsets by [`pchip`]), [`hydrostatics`] (displaced volume and
 //! centre of buoyancy by quadrature, equilibrium), [`table`] (the buoyancy lookup table),
 //! [`dynamics`] (M_RB, C_RB, C_A, kinematics), [`robot`] (parameters and actuators),
-//! [`integrate`] (RK4, Dormand-Prince 5(4)), [`state`] (the simulator's state), [`scenario`] (scenario files) and [`sim`]
-//! (running a scenario).
+//! [`integrate`] (RK4, Dormand-Prince 5(4)), [`state`] (the simulator's state), [`scenario`]
+//! (scenario files), [`lift`] (body lift and the rudder at its effective angle),
+//! [`autopilot`] (control laws, their designs and a model's resolved autopilots),
+//! [`manoeuvres`] (the ITTC manoeuvres built from a scenario and measured) and [`sim`]
+//! (running a scenario: `sim::types` the plain types, `sim::model` the model and its
+//! derivative, `sim::control`, `sim::run` the event loop, `sim::stability`).
 #![warn(missing_docs)]
 // Index loops mirror the matrix algebra of the model; iterator chains would hide it.
 #![allow(clippy::needless_range_loop)]

@@ -2,8 +2,9 @@
 //! only `cases.csv` and the run files is complete.
 
 use super::convergence::WindowRule;
+use super::frame::{axis_index, CfdAxis, FrameMap};
 use crate::error::{Error, Result};
-use crate::fit::FitConfig;
+use crate::fit::config::FitConfig;
 use hydrosim::added_mass::{AddedMassMethod, AddedMassSettings};
 use hydrosim::frame::{Direction, ForceComponent, Vec3};
 use serde::{Deserialize, Serialize};
@@ -263,72 +264,6 @@ impl Default for GridConfig {
             allow_partial: false,
         }
     }
-}
-
-/// An axis of the CFD frame: the inflow axes of a batch's grid.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum CfdAxis {
-    /// CFD x.
-    X,
-    /// CFD y.
-    Y,
-    /// CFD z.
-    Z,
-}
-
-impl CfdAxis {
-    /// Index 0, 1, 2.
-    pub fn index(self) -> usize {
-        self as usize
-    }
-}
-
-/// A signed permutation from CFD to body coordinates: `body[i] = sign[i] * cfd[index[i]]`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FrameMap {
-    /// CFD axis index of each body axis.
-    pub index: [usize; 3],
-    /// Sign of each body axis.
-    pub sign: [f64; 3],
-    /// CFD origin in the body frame, m.
-    pub origin: Vec3,
-}
-
-impl FrameMap {
-    /// A CFD-frame vector in body axes.
-    pub fn to_body(&self, v: Vec3) -> Vec3 {
-        std::array::from_fn(|i| self.sign[i] * v[self.index[i]])
-    }
-
-    /// A body-frame vector in CFD axes (the inverse map).
-    pub fn to_cfd(&self, b: Vec3) -> Vec3 {
-        let mut c = [0.0; 3];
-        for i in 0..3 {
-            c[self.index[i]] = self.sign[i] * b[i];
-        }
-        c
-    }
-
-    /// A CFD-frame point in body coordinates (relative to CO).
-    pub fn point_to_body(&self, p: Vec3) -> Vec3 {
-        let b = self.to_body(p);
-        std::array::from_fn(|i| b[i] + self.origin[i])
-    }
-}
-
-fn axis_index(s: &str) -> Option<usize> {
-    match s {
-        "x" => Some(0),
-        "y" => Some(1),
-        "z" => Some(2),
-        _ => None,
-    }
-}
-
-/// Index 0, 1, 2 of an axis name `x`, `y`, `z`.
-pub fn parse_axis(s: &str) -> Option<usize> {
-    axis_index(s.trim())
 }
 
 impl BatchConfig {

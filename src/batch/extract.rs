@@ -9,11 +9,12 @@
 //! read.
 
 use super::columns::{self, COMPONENTS};
-use super::config::{BatchConfig, FrameMap, VelocityMeaning};
+use super::config::{BatchConfig, VelocityMeaning};
 use super::convergence::{window_stats_by, WindowRule, WindowStats};
 use super::files::DirIndex;
+use super::frame::{CfdVec, FrameMap};
 use super::histories::{read_part, Histories};
-use super::{RunFormat, Sample, Status};
+use super::sample::{InputFile, RunFormat, Sample, Status};
 use crate::error::{Error, Result};
 use hydrosim::frame::{cross, ForceComponent, Vec3};
 use std::path::Path;
@@ -188,7 +189,7 @@ fn read_run(
     case: &super::manifest::Case,
     cfg: &BatchConfig,
     index: &mut DirIndex,
-) -> Result<(RunFormat, Vec<super::InputFile>, Histories)> {
+) -> Result<(RunFormat, Vec<InputFile>, Histories)> {
     let names: Vec<String> = case
         .files
         .iter()
@@ -315,12 +316,12 @@ pub(super) fn extract(
     let u_raw: [f64; 6] = std::array::from_fn(|c| stats[c].map_or(0.0, |s| s.uncertainty));
     let p_raw: [f64; 6] = std::array::from_fn(|c| stats[c].map_or(0.0, |s| s.precision));
     let centre_cfd = h.centre.or(cfg.moments.centre_m).unwrap_or([0.0; 3]);
-    let r_c = frame.point_to_body(centre_cfd);
+    let r_c = frame.point_to_body(CfdVec(centre_cfd));
     let body = to_body(raw, u_raw, r_c, frame, cfg, &path)?;
     let precision = to_body(raw, p_raw, r_c, frame, cfg, &path)?.1;
     let mut v_cfd = [0.0; 3];
     v_cfd[case.axis] = case.direction as f64 * case.speed_mps;
-    let v_b = frame.to_body(v_cfd);
+    let v_b = frame.to_body(CfdVec(v_cfd));
     let mut velocity = match cfg.velocity {
         VelocityMeaning::Inflow => v_b.map(|v| if v == 0.0 { 0.0 } else { -v }),
         VelocityMeaning::Body => v_b,
@@ -373,10 +374,10 @@ fn to_body(
     cfg: &BatchConfig,
     path: &Path,
 ) -> Result<([f64; 6], [f64; 6])> {
-    let f_b = frame.to_body([raw[0], raw[1], raw[2]]);
-    let m_c = frame.to_body([raw[3], raw[4], raw[5]]);
-    let uf = frame.to_body([u[0], u[1], u[2]]).map(f64::abs);
-    let um = frame.to_body([u[3], u[4], u[5]]).map(f64::abs);
+    let f_b = frame.to_body(CfdVec([raw[0], raw[1], raw[2]]));
+    let m_c = frame.to_body(CfdVec([raw[3], raw[4], raw[5]]));
+    let uf = frame.to_body(CfdVec([u[0], u[1], u[2]])).map(f64::abs);
+    let um = frame.to_body(CfdVec([u[3], u[4], u[5]])).map(f64::abs);
     let moments = (3..6).any(|i| cfg.is_measured(ForceComponent::ALL[i]));
     let forces = (0..3).all(|i| cfg.is_measured(ForceComponent::ALL[i]));
     if moments && !forces && r_c.iter().any(|v| *v != 0.0) {

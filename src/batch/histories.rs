@@ -7,7 +7,7 @@
 use super::columns::{self, COMPONENTS};
 use super::config::{BatchConfig, PrintChoice};
 use super::files::DirIndex;
-use super::{hash_file, InputFile, RunFormat};
+use super::sample::{hash_file, InputFile, RunFormat};
 use crate::error::{Error, Result};
 use crate::fluent::{self, force_report::Total, BlockKind, FluentFile, ForceReport, ReportFile};
 use hydrosim::frame::Vec3;

@@ -247,20 +247,7 @@ pub fn parse_with(text: &str, path: &Path, dir: &Path, index: &mut DirIndex) -> 
             motion,
         };
         if let Some(prev) = seen_key.insert(case.identity(), line) {
-            let m = case.motion.describe();
-            return Err(Error::invalid(
-                path,
-                Some(line),
-                format!(
-                    "duplicate run: {}{} is already on line {prev}",
-                    case.key().describe(),
-                    if m.is_empty() {
-                        String::new()
-                    } else {
-                        format!(", {m}")
-                    }
-                ),
-            ));
+            return Err(duplicate(&case, path, line, prev));
         }
         for (canon, shown) in canons {
             if let Some(prev) = seen_file.insert(canon, line) {
@@ -281,6 +268,24 @@ pub fn parse_with(text: &str, path: &Path, dir: &Path, index: &mut DirIndex) -> 
         ));
     }
     Ok(cases)
+}
+
+/// The error of a run whose case (and combined motion) is already on line `prev`.
+fn duplicate(case: &Case, path: &Path, line: usize, prev: usize) -> Error {
+    let m = case.motion.describe();
+    Error::invalid(
+        path,
+        Some(line),
+        format!(
+            "duplicate run: {}{} is already on line {prev}",
+            case.key().describe(),
+            if m.is_empty() {
+                String::new()
+            } else {
+                format!(", {m}")
+            }
+        ),
+    )
 }
 
 /// The header record and the position of each of [`COLUMNS`] in it.
@@ -352,7 +357,7 @@ fn row_fields(
     }
     let rudder_deg = crate::error::parse_f64(get(1)?, path, line)?;
     let axis_s = get(2)?;
-    let axis = super::config::parse_axis(axis_s).ok_or_else(|| {
+    let axis = super::frame::parse_axis(axis_s).ok_or_else(|| {
         Error::invalid(
             path,
             Some(line),

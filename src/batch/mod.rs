@@ -11,116 +11,22 @@ pub mod config;
 pub mod convergence;
 mod extract;
 pub mod files;
+pub mod frame;
 mod histories;
 pub mod manifest;
+mod sample;
 pub mod table;
 
 use crate::error::{Error, Result};
 use config::BatchConfig;
-use convergence::WindowStats;
 use files::DirIndex;
-use hydrosim::frame::{Direction, ForceComponent, Vec3};
+use hydrosim::frame::{Direction, ForceComponent};
 use hydrosim::hull::Hull;
 use manifest::{Case, CaseKey};
-use sha2::{Digest, Sha256};
+use sample::hash_file;
+pub use sample::{sha256_hex, InputFile, RunFormat, Sample, Status};
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
-
-/// The format of a run's (first) file.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub enum RunFormat {
-    /// A report-definition file (`*.out`), with its continuation files.
-    ReportFile,
-    /// A force/moment report (`.frp`) or console transcript (`.trn`).
-    ForceReport,
-    /// An XY-plot file.
-    Xy,
-}
-
-impl RunFormat {
-    /// All formats, in the order the summary counts them.
-    pub const ALL: [RunFormat; 3] = [RunFormat::ReportFile, RunFormat::ForceReport, RunFormat::Xy];
-
-    /// `report-file`, `force-report` or `xy`, as in the samples table.
-    pub fn name(self) -> &'static str {
-        match self {
-            RunFormat::ReportFile => "report-file",
-            RunFormat::ForceReport => "force-report",
-            RunFormat::Xy => "xy",
-        }
-    }
-}
-
-/// How a run's convergence came out.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
-pub enum Status {
-    /// Used: every component's value is known to within the tolerance (rule `mser`) or
-    /// steady over the window (rule `fixed-window`).
-    Converged,
-    /// Only a final value (fewer force-report prints than needed): not assessed.
-    Unchecked,
-    /// A component drifts or oscillates beyond tolerance, or the history is too short.
-    NotConverged,
-}
-
-impl Status {
-    /// `converged`, `unchecked` or `not_converged`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Status::Converged => "converged",
-            Status::Unchecked => "unchecked",
-            Status::NotConverged => "not_converged",
-        }
-    }
-}
-
-/// One input file with its SHA-256 (hex).
-#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
-pub struct InputFile {
-    /// Path relative to the batch folder, `/`-separated.
-    pub file: String,
-    /// SHA-256 of the file's bytes, lower-case hex.
-    pub sha256: String,
-}
-
-/// The converged result of one run.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Sample {
-    /// The manifest row.
-    pub case: Case,
-    /// The format of the run's first file.
-    pub format: RunFormat,
-    /// The files read for this run (its files and their continuation files).
-    pub inputs: Vec<InputFile>,
-    /// Body velocity relative to the water `[u v w]`, m/s, body frame.
-    pub velocity: Vec3,
-    /// Body rotation rates `[p q r]`, rad/s (0 but for rotating-frame runs).
-    pub rates: Vec3,
-    /// Converged `[X Y Z K M N]`, N and N m, body frame about CO (0 where not measured).
-    pub tau: [f64; 6],
-    /// Standard uncertainty of each converged value (autocorrelation-corrected standard
-    /// error of the window mean, residual transient and print precision in quadrature; for
-    /// a force report, the spread of its last prints), N and N m, body frame about CO.
-    pub uncertainty: [f64; 6],
-    /// Print precision of each value as a standard uncertainty (the last printed digit's
-    /// unit / sqrt(12)), N and N m, body frame about CO.
-    pub precision: [f64; 6],
-    /// Which of `[X Y Z K M N]` the batch measures (`batch.toml` `measured`).
-    pub measured: [bool; 6],
-    /// Window statistics of the raw CFD components fx fy fz mx my mz (CFD frame, about the
-    /// report's moment centre; default values where not measured).
-    pub stats: [WindowStats; 6],
-    /// Largest half-range relative to the run's scale, over the components.
-    pub rel_half_range: f64,
-    /// Largest |drift| relative to the run's scale, over the components.
-    pub rel_drift: f64,
-    /// Largest uncertainty relative to the run's scale, over the components.
-    pub rel_uncertainty: f64,
-    /// Convergence status.
-    pub status: Status,
-    /// Why the status is not `Converged`, and other notes (restarts, truncated rows).
-    pub notes: Vec<String>,
-}
 
 /// A loaded batch.
 #[derive(Debug, Clone)]
@@ -160,27 +66,6 @@ impl Batch {
     pub fn with_status(&self, s: Status) -> impl Iterator<Item = &Sample> {
         self.samples.iter().filter(move |x| x.status == s)
     }
-}
-
-/// SHA-256 of bytes, lower-case hex.
-pub fn sha256_hex(bytes: &[u8]) -> String {
-    let d = Sha256::digest(bytes);
-    d.iter().map(|b| format!("{b:02x}")).collect()
-}
-
-pub(crate) fn hash_file(dir: &Path, path: &Path) -> Result<InputFile> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-    let rel = path
-        .strip_prefix(dir)
-        .unwrap_or(path)
-        .components()
-        .map(|c| c.as_os_str().to_string_lossy().into_owned())
-        .collect::<Vec<_>>()
-        .join("/");
-    Ok(InputFile {
-        file: rel,
-        sha256: sha256_hex(&bytes),
-    })
 }
 
 /// Load a batch folder: manifest, optional `batch.toml`, every run, grid completeness.

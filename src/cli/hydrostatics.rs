@@ -1,7 +1,7 @@
 //! The hydrostatics commands: buoyancy tables of a hull or a mesh, cross-checks between any
 //! two of quadrature, mesh and CAD, and the floating equilibrium.
 
-use super::Layout;
+use super::layout::Layout;
 use crate::tables::{self, crosscheck, mesh};
 use hydrosim::hydrostatics::Displacement;
 use std::path::{Path, PathBuf};
@@ -13,13 +13,9 @@ fn stem(p: &Path) -> String {
 }
 
 /// `hydrofit buoyancy` of a hull: the quadrature table, its plots, optionally its mesh.
-pub(super) fn buoyancy(
-    hull: Option<&Path>,
-    output: Option<PathBuf>,
-    report_grid: bool,
-    plots: Option<&Path>,
-    stl_out: Option<&Path>,
-) -> crate::Result<()> {
+pub(super) fn buoyancy(a: &BuoyancyArgs) -> crate::Result<()> {
+    let (hull, output, report_grid) = (a.hull.as_deref(), a.output.clone(), a.report_grid);
+    let (plots, stl_out) = (a.plots.as_deref(), a.write_stl.as_deref());
     let h = tables::read_hull(hull)?;
     let (z, t) = if report_grid {
         tables::report_axes()
@@ -161,13 +157,13 @@ pub(super) fn buoyancy_mesh(path: &Path, o: MeshTableOptions) -> crate::Result<(
 }
 
 /// `hydrofit crosscheck`: any two of quadrature (`hull`), mesh (`stl`) and CAD (`cad`).
-pub(super) fn crosscheck(
-    hull: Option<&Path>,
-    cad: Option<&Path>,
-    stl: Option<&Path>,
-    output: Option<PathBuf>,
-    tol: (f64, f64),
-) -> crate::Result<()> {
+pub(super) fn crosscheck(a: &CrosscheckArgs) -> crate::Result<()> {
+    let (hull, cad, stl) = (a.hull.as_deref(), a.cad.as_deref(), a.stl.as_deref());
+    let output = a.output.clone();
+    let tol = crosscheck::Tolerance {
+        volume_rel: a.tol_volume,
+        position_m: a.tol_position,
+    };
     let (report, input) = match (cad, stl) {
         (Some(c), Some(s)) => {
             if let Some(h) = hull {
@@ -238,14 +234,10 @@ pub(super) fn crosscheck(
 
 /// `hydrofit equilibrium`: floating depth and trim of a hull (quadrature) or a mesh
 /// (clipping) of `mass` (kg) with its centre of gravity at `cog` = (x, z) m (body frame).
-pub(super) fn equilibrium(
-    hull: Option<&Path>,
-    stl: Option<&Path>,
-    mass: f64,
-    cog: [f64; 2],
-    density: f64,
-) -> crate::Result<()> {
-    let [cog_x, cog_z] = cog;
+pub(super) fn equilibrium(a: &EquilibriumArgs) -> crate::Result<()> {
+    let (hull, stl, mass, density) = (a.hull.as_deref(), a.stl.as_deref(), a.mass, a.density);
+    let (cog_x, cog_z) = (a.cog_x, a.cog_z);
+    let cog = [cog_x, cog_z];
     let (body, name, input): (Box<dyn Displacement>, String, &Path) = match stl {
         Some(s) => (Box::new(mesh::load(s)?), s.display().to_string(), s),
         None => {
@@ -265,4 +257,117 @@ pub(super) fn equilibrium(
         e.buoyancy.zb
     );
     Ok(())
+}
+
+/// Arguments of `hydrofit buoyancy`.
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct BuoyancyArgs {
+    /// Hull TOML (default: the report's cylinder).
+    #[arg(long, conflicts_with = "stl")]
+    pub hull: Option<PathBuf>,
+    /// A closed, outward-oriented STL mesh of the body (body frame, CO origin, z down; ASCII
+    /// or binary), checked before use.
+    #[arg(long)]
+    pub stl: Option<PathBuf>,
+    /// Heel axis for a mesh: start, end and step in degrees (default: heel 0 only).
+    #[arg(long, num_args = 3, value_names = ["START", "END", "STEP"], allow_hyphen_values = true, requires = "stl")]
+    pub heel_deg: Option<Vec<f64>>,
+    /// Threads for a mesh table (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Output JSON (default: reports/tables/buoyancy-<hull or mesh>.json; the CSV goes
+    /// beside it, and for a mesh the simulator's zero-heel table as <stem>-upright.json).
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// The report's grid (depth 0 to 6 m at 1 mm, pitch 0 to 90 at 1 degree) instead of
+    /// the default (fully emerged to fully submerged, pitch -90 to 90).
+    #[arg(long)]
+    pub report_grid: bool,
+    /// Write heat maps and curves (PNG) into this folder.
+    #[arg(long)]
+    pub plots: Option<PathBuf>,
+    /// Also write a binary STL mesh of the hull here.
+    #[arg(long, conflicts_with = "stl")]
+    pub write_stl: Option<PathBuf>,
+}
+
+impl BuoyancyArgs {
+    /// The table of a mesh (`--stl`) or of a hull.
+    pub fn run(self) -> crate::Result<()> {
+        match &self.stl {
+            Some(mesh) => buoyancy_mesh(
+                mesh,
+                MeshTableOptions {
+                    output: self.output.clone(),
+                    report_grid: self.report_grid,
+                    heel_deg: self.heel_deg.clone(),
+                    threads: self.threads,
+                    plots: self.plots.clone(),
+                },
+            ),
+            None => buoyancy(&self),
+        }
+    }
+}
+
+/// Arguments of `hydrofit crosscheck`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct CrosscheckArgs {
+    /// Hull TOML for the quadrature (default: the report's cylinder).
+    #[arg(long)]
+    pub hull: Option<PathBuf>,
+    /// CAD CSV: z0_m,theta_deg,volume_m3,xb_m,zb_m (other columns ignored).
+    #[arg(long, required_unless_present = "stl")]
+    pub cad: Option<PathBuf>,
+    /// STL mesh of the body in the body frame (ASCII or binary).
+    #[arg(long)]
+    pub stl: Option<PathBuf>,
+    /// Output CSV of the per-pose errors (default: reports/crosscheck/<input>.csv; a PNG
+    /// goes beside it).
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Tolerance on the volume, relative (default 1e-3 for CAD, 1e-3 of the hull volume
+    /// for a mesh).
+    #[arg(long, default_value_t = 1e-3)]
+    pub tol_volume: f64,
+    /// Tolerance on the centre of buoyancy, m.
+    #[arg(long, default_value_t = 1e-3)]
+    pub tol_position: f64,
+}
+
+impl CrosscheckArgs {
+    /// Compare the two given sources, exit code 1 past tolerance.
+    pub fn run(self) -> crate::Result<()> {
+        crosscheck(&self)
+    }
+}
+
+/// Arguments of `hydrofit equilibrium`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct EquilibriumArgs {
+    /// Hull TOML (default: the report's cylinder).
+    #[arg(long, conflicts_with = "stl")]
+    pub hull: Option<PathBuf>,
+    /// A closed STL mesh of the body instead of a hull.
+    #[arg(long)]
+    pub stl: Option<PathBuf>,
+    /// Mass, kg.
+    #[arg(long, default_value_t = 17.5)]
+    pub mass: f64,
+    /// Centre of gravity, body x, m.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub cog_x: f64,
+    /// Centre of gravity, body z (down), m.
+    #[arg(long, default_value_t = 0.02, allow_hyphen_values = true)]
+    pub cog_z: f64,
+    /// Water density, kg/m^3.
+    #[arg(long, default_value_t = 1025.0)]
+    pub density: f64,
+}
+
+impl EquilibriumArgs {
+    /// Print the floating depth and trim.
+    pub fn run(self) -> crate::Result<()> {
+        equilibrium(&self)
+    }
 }

@@ -1,7 +1,9 @@
 //! The pipeline commands: `run` (the main job), `ingest` and `fit`, and the summaries they
 //! print.
 
-use super::{hydrostatics, tools, Layout};
+use super::hydrostatics::{self, BuoyancyArgs, CrosscheckArgs};
+use super::layout::Layout;
+use super::tools;
 use crate::batch::{self, Batch, RunFormat, Status};
 use crate::synth::{self, SynthOptions};
 use std::fmt::Write as _;
@@ -149,8 +151,12 @@ fn fit(b: &Batch, coef: &Path, report_dir: &Path, plots: Option<&Path>) -> crate
     for n in &notes {
         println!("  {n}");
     }
-    for n in crate::fit::report::inconsistent(&file) {
+    use crate::fit::report::{flagged, SeriesFlag};
+    for n in flagged(&file, SeriesFlag::Inconsistent) {
         println!("  inconsistent with the noise model (standard errors scaled): {n}");
+    }
+    for n in flagged(&file, SeriesFlag::Unverifiable) {
+        println!("  unverifiable (no more points than terms, nothing checks it): {n}");
     }
     println!("coefficients: {}", coef.display());
     println!("fit report: {}", report.display());
@@ -163,7 +169,7 @@ fn fit(b: &Batch, coef: &Path, report_dir: &Path, plots: Option<&Path>) -> crate
 
 /// `hydrofit run`: ingest and fit the batch, make and fit the realistic campaign, the
 /// default buoyancy table and mesh with its cross-check, and every validation scenario.
-pub(super) fn run_all(batch: &Path, layout: &Layout, scenarios: &Path) -> crate::Result<()> {
+fn run_all(batch: &Path, layout: &Layout, scenarios: &Path) -> crate::Result<()> {
     let dir = layout.batch_reports(batch);
     let b = ingest(batch, &dir.join("samples.csv"), false)?;
     let coef = layout.coefficient_file(batch);
@@ -190,20 +196,27 @@ pub(super) fn run_all(batch: &Path, layout: &Layout, scenarios: &Path) -> crate:
         Some(&real.join("plots")),
     )?;
     // The default buoyancy table, its plots, and the shipped mesh of the default hull.
-    hydrostatics::buoyancy(
-        None,
-        Some(layout.tables().join("buoyancy-report-cylinder.json")),
-        false,
-        Some(&layout.tables()),
-        Some(&layout.default_mesh()),
-    )?;
-    hydrostatics::crosscheck(
-        None,
-        None,
-        Some(&layout.default_mesh()),
-        Some(layout.crosscheck().join("hull-report-cylinder.csv")),
-        (1e-3, 1e-3),
-    )?;
+    hydrostatics::buoyancy(&BuoyancyArgs {
+        output: Some(layout.tables().join("buoyancy-report-cylinder.json")),
+        plots: Some(layout.tables()),
+        write_stl: Some(layout.default_mesh()),
+        ..BuoyancyArgs::default()
+    })?;
+    hydrostatics::crosscheck(&CrosscheckArgs {
+        hull: None,
+        cad: None,
+        stl: Some(layout.default_mesh()),
+        output: Some(layout.crosscheck().join("hull-report-cylinder.csv")),
+        tol_volume: 1e-3,
+        tol_position: 1e-3,
+    })?;
+    validation_runs(layout, scenarios)?;
+    manoeuvre_sets(layout, scenarios, &real)?;
+    Ok(())
+}
+
+/// Every scenario of `scenarios` simulated, and the validation summary.
+fn validation_runs(layout: &Layout, scenarios: &Path) -> crate::Result<()> {
     // The report's validation cases.
     let mut files: Vec<PathBuf> = std::fs::read_dir(scenarios)
         .map_err(|e| crate::Error::io(scenarios, e))?
@@ -226,6 +239,12 @@ pub(super) fn run_all(batch: &Path, layout: &Layout, scenarios: &Path) -> crate:
     let md = layout.sim().join("validation.md");
     crate::io::write_atomic(&md, tools::validation_markdown(&figures).as_bytes())?;
     println!("validation summary: {}", md.display());
+    Ok(())
+}
+
+/// The standard manoeuvres of the surface run, with the analytic lift and with the
+/// realistic campaign's (in `real`) fitted manoeuvring derivatives.
+fn manoeuvre_sets(layout: &Layout, scenarios: &Path, real: &Path) -> crate::Result<()> {
     // The standard manoeuvres of the surface run.
     let base = scenarios.join("surface-rudder0.toml");
     if base.exists() {
@@ -253,42 +272,94 @@ pub(super) fn run_all(batch: &Path, layout: &Layout, scenarios: &Path) -> crate:
     Ok(())
 }
 
-/// `hydrofit fit`: the fit report goes beside an explicit output file, else into
-/// `reports/<batch>`.
-pub(super) fn cmd_fit(
-    batch_dir: &Path,
-    output: Option<PathBuf>,
-    plots: Option<PathBuf>,
-    report_dir: Option<PathBuf>,
-    allow_partial: bool,
-) -> crate::Result<()> {
-    let layout = Layout::default();
-    // The fit report goes beside an explicit output file, else into reports/<batch>.
-    let dir = match (&report_dir, &output) {
-        (Some(d), _) => d.clone(),
-        (None, Some(o)) => o
-            .parent()
-            .map(Path::to_path_buf)
-            .unwrap_or_else(|| PathBuf::from(".")),
-        (None, None) => layout.batch_reports(batch_dir),
-    };
-    let coef = output.unwrap_or_else(|| layout.coefficient_file(batch_dir));
-    let b = batch::load_with(batch_dir, allow_partial)?;
-    fit(&b, &coef, &dir, plots.as_deref())?;
-    Ok(())
+/// Arguments of `hydrofit run`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct RunArgs {
+    /// The batch folder.
+    #[arg(long, default_value = "cfd_results/example")]
+    pub batch: PathBuf,
+    /// Folder for the reports and tables.
+    #[arg(long, default_value = "reports")]
+    pub reports: PathBuf,
+    /// Folder of the validation scenarios to run.
+    #[arg(long, default_value = "hydrosim/scenarios")]
+    pub scenarios: PathBuf,
 }
 
-/// `hydrofit ingest`.
-pub(super) fn cmd_ingest(
-    batch_dir: &Path,
-    output: Option<PathBuf>,
-    allow_partial: bool,
-) -> crate::Result<()> {
-    let out = output.unwrap_or_else(|| {
-        Layout::default()
-            .batch_reports(batch_dir)
-            .join("samples.csv")
-    });
-    ingest(batch_dir, &out, allow_partial)?;
-    Ok(())
+impl RunArgs {
+    /// The main job.
+    pub fn run(self) -> crate::Result<()> {
+        run_all(
+            &self.batch,
+            &Layout::with_reports(self.reports),
+            &self.scenarios,
+        )
+    }
+}
+
+/// Arguments of `hydrofit ingest`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct IngestArgs {
+    /// The batch folder (holding cases.csv and optionally batch.toml).
+    pub batch_dir: PathBuf,
+    /// Output CSV (default: reports/<batch>/samples.csv).
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Accept missing runs (as `[grid] allow_partial = true` in batch.toml).
+    #[arg(long)]
+    pub allow_partial: bool,
+}
+
+impl IngestArgs {
+    /// Read the batch, print the summary, write the samples table.
+    pub fn run(self) -> crate::Result<()> {
+        let out = self.output.unwrap_or_else(|| {
+            Layout::default()
+                .batch_reports(&self.batch_dir)
+                .join("samples.csv")
+        });
+        ingest(&self.batch_dir, &out, self.allow_partial)?;
+        Ok(())
+    }
+}
+
+/// Arguments of `hydrofit fit`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct FitArgs {
+    /// The batch folder.
+    pub batch_dir: PathBuf,
+    /// Output coefficient file (default: coefficients/<batch>.json).
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Write the fit-quality plots (PNG) into this folder.
+    #[arg(long)]
+    pub plots: Option<PathBuf>,
+    /// Folder for the Markdown fit report (default: beside the output file when `-o` is
+    /// given, else reports/<batch>).
+    #[arg(long)]
+    pub report_dir: Option<PathBuf>,
+    /// Accept missing runs (as `[grid] allow_partial = true` in batch.toml).
+    #[arg(long)]
+    pub allow_partial: bool,
+}
+
+impl FitArgs {
+    /// Ingest and fit: the fit report goes beside an explicit output file, else into
+    /// `reports/<batch>`.
+    pub fn run(self) -> crate::Result<()> {
+        let layout = Layout::default();
+        let dir = match (&self.report_dir, &self.output) {
+            (Some(d), _) => d.clone(),
+            (None, Some(o)) => o
+                .parent()
+                .map(Path::to_path_buf)
+                .unwrap_or_else(|| PathBuf::from(".")),
+            (None, None) => layout.batch_reports(&self.batch_dir),
+        };
+        let coef = self
+            .output
+            .unwrap_or_else(|| layout.coefficient_file(&self.batch_dir));
+        let b = batch::load_with(&self.batch_dir, self.allow_partial)?;
+        fit(&b, &coef, &dir, self.plots.as_deref())
+    }
 }

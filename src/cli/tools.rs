@@ -1,7 +1,8 @@
 //! The tool commands: simulation, added mass, synthetic batches.
 
-use super::Layout;
+use super::layout::Layout;
 use crate::synth::{self, SynthOptions};
+use hydrosim::added_mass::{AddedMassMethod, AddedMassSettings};
 use std::path::{Path, PathBuf};
 
 /// Key figures of one validation run, for the summary table.
@@ -109,39 +110,161 @@ pub(super) fn added_mass(
     Ok(())
 }
 
-/// What `hydrofit synth` makes.
-pub(super) struct SynthKind {
-    /// A realistic campaign instead of the example.
-    pub realistic: bool,
-    /// With the combined-motion runs.
-    pub manoeuvring: bool,
-}
-
 /// `hydrofit synth`: the example batch (or a realistic campaign) with the noise scaled.
-pub(super) fn synth(
-    out_dir: &Path,
-    seed: u64,
-    noise_scale: f64,
-    kind: SynthKind,
-) -> crate::Result<()> {
-    let d = if kind.realistic {
-        SynthOptions::realistic(seed)
+fn synth(a: &SynthArgs) -> crate::Result<()> {
+    let d = if a.realistic {
+        SynthOptions::realistic(a.seed)
     } else {
         SynthOptions::default()
     };
     let opts = SynthOptions {
-        seed,
-        noise_rel: d.noise_rel * noise_scale,
-        noise_abs_force: d.noise_abs_force * noise_scale,
-        noise_abs_moment: d.noise_abs_moment * noise_scale,
-        manoeuvring: kind.manoeuvring,
+        seed: a.seed,
+        noise_rel: d.noise_rel * a.noise_scale,
+        noise_abs_force: d.noise_abs_force * a.noise_scale,
+        noise_abs_moment: d.noise_abs_moment * a.noise_scale,
+        manoeuvring: a.manoeuvring,
         ..d
     };
-    let t = synth::write_batch(out_dir, &opts)?;
+    let t = synth::write_batch(&a.out_dir, &opts)?;
     println!(
         "wrote a synthetic batch of {} runs to {} (ground truth in ground_truth.json)",
         t.runs.len(),
-        out_dir.display()
+        a.out_dir.display()
     );
     Ok(())
+}
+
+/// Arguments of `hydrofit added-mass`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct AddedMassArgs {
+    /// Hull TOML (default: the report's cylinder).
+    #[arg(long)]
+    pub hull: Option<PathBuf>,
+    /// `panel` or `strip-theory`.
+    #[arg(long, default_value = "panel", value_parser = parse_added_mass_method)]
+    pub method: AddedMassMethod,
+    /// Meridian panels of the panel method (16 to 4000); half as many are solved too.
+    #[arg(long, default_value_t = hydrosim::panel::DEFAULT_PANELS, value_parser = parse_panels)]
+    pub panels: usize,
+    /// Water density, kg/m^3.
+    #[arg(long, default_value_t = 1025.0)]
+    pub density: f64,
+    /// Write the entry as JSON here.
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+}
+
+impl AddedMassArgs {
+    /// Compute, print and optionally write the added mass.
+    pub fn run(self) -> crate::Result<()> {
+        added_mass(
+            self.hull.as_deref(),
+            AddedMassSettings {
+                method: self.method,
+                panels: self.panels,
+            },
+            self.density,
+            self.output.as_deref(),
+        )
+    }
+}
+
+/// Arguments of `hydrofit simulate`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct SimulateArgs {
+    /// Scenario TOML (see hydrosim/scenarios/).
+    pub scenario: PathBuf,
+    /// Output CSV (default: reports/sim/<name>.csv; the PNG goes beside it).
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+}
+
+impl SimulateArgs {
+    /// Run the scenario; trajectory CSV and PNG.
+    pub fn run(self) -> crate::Result<()> {
+        simulate(&self.scenario, self.output).map(|_| ())
+    }
+}
+
+/// Arguments of `hydrofit manoeuvres`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ManoeuvresArgs {
+    /// The base scenario: its robot, damping and thrust (default the surface run at
+    /// rudder 0).
+    #[arg(default_value = "hydrosim/scenarios/surface-rudder0.toml")]
+    pub scenario: PathBuf,
+    /// Output folder (default: reports/manoeuvres).
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+}
+
+impl ManoeuvresArgs {
+    /// The standard set and its report.
+    pub fn run(self) -> crate::Result<()> {
+        let out = self
+            .output
+            .unwrap_or_else(|| Layout::default().manoeuvres());
+        let md = crate::manoeuvres::run(&self.scenario, &out)?;
+        println!("{md}\n  {}", out.join("manoeuvres.md").display());
+        Ok(())
+    }
+}
+
+/// Arguments of `hydrofit synth`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct SynthArgs {
+    /// Output folder.
+    pub out_dir: PathBuf,
+    /// PRNG seed.
+    #[arg(long, default_value_t = SynthOptions::default().seed)]
+    pub seed: u64,
+    /// Multiply the measurement noise (relative part and floors) by this factor.
+    #[arg(long, default_value_t = 1.0, value_parser = parse_noise_scale)]
+    pub noise_scale: f64,
+    /// A realistic campaign instead of the example: noise 0.3 % + 4 mN (2 mN m), a third
+    /// of the runs stopped while oscillating, 2 drifting runs, 9 outliers (5 on cross
+    /// terms whose true value is 0), shuffled report-file columns.
+    #[arg(long)]
+    pub realistic: bool,
+    /// Add 60 combined-motion runs (drift and angle of attack to 12 degrees, yaw and pitch
+    /// rates to 0.3 rad/s, at 0.6 and 1.2 m/s) from documented manoeuvring derivatives,
+    /// one with an outlier; their truth is in ground_truth.json's `derivatives`.
+    #[arg(long)]
+    pub manoeuvring: bool,
+}
+
+impl SynthArgs {
+    /// Write the batch.
+    pub fn run(self) -> crate::Result<()> {
+        synth(&self)
+    }
+}
+
+/// `--method` of `added-mass`.
+fn parse_added_mass_method(s: &str) -> Result<AddedMassMethod, String> {
+    match s {
+        "panel" => Ok(AddedMassMethod::Panel),
+        "strip-theory" => Ok(AddedMassMethod::StripTheory),
+        _ => Err(format!("expected panel or strip-theory, found '{s}'")),
+    }
+}
+
+/// `--panels` of `added-mass`: 16 to 4000.
+fn parse_panels(s: &str) -> Result<usize, String> {
+    match s.parse::<usize>() {
+        Ok(n) if (16..=4000).contains(&n) => Ok(n),
+        _ => Err(format!(
+            "expected a whole number from 16 to 4000, found '{s}'"
+        )),
+    }
+}
+
+/// `--noise-scale`: a finite factor >= 0.
+fn parse_noise_scale(s: &str) -> Result<f64, String> {
+    let v: f64 = s.parse().map_err(|e| format!("{e}"))?;
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("expected a finite factor >= 0, found {v}"))
+    }
 }

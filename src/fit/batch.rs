@@ -3,8 +3,8 @@
 //! sets without data in one direction borrowed from the other.
 
 use super::config::{FitConfig, Weighting};
-use super::noise::{alternate, KnownNoise};
-use super::series::{fit_series_weighted, Residual, Term};
+use super::noise::{alternate, KnownNoise, Residual};
+use super::series::{fit_series_weighted, Term};
 use crate::batch::{Batch, Sample, Status};
 use crate::error::{Error, Result};
 use hydrosim::coefficients::{

@@ -31,5 +31,5 @@ pub mod series;
 pub use assemble::{fit_batch, write_coefficients};
 pub use batch::FitSummary;
 pub use config::{FitConfig, QuadraticTerms, Weighting};
-pub use noise::{alternate, estimate_noise, KnownNoise};
-pub use series::{fit_series, fit_series_weighted, Residual, SeriesFit, Term};
+pub use noise::{alternate, estimate_noise, KnownNoise, Residual};
+pub use series::{fit_series, fit_series_weighted, SeriesFit, Term};

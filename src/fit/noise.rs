@@ -2,8 +2,21 @@
 //! one for moments, one relative part), estimated by maximum likelihood from the residuals of
 //! all the batch's fits and alternated with the weighted fits.
 
-use super::series::Residual;
 use hydrosim::coefficients::NoiseModel;
+
+/// A point of a final fit, for the noise model: fitted value, residual and leverage.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Residual {
+    /// Fitted value, N or N m.
+    pub fitted: f64,
+    /// Residual, N or N m.
+    pub resid: f64,
+    /// Leverage (diagonal of the weighted hat matrix), 0..1.
+    pub leverage: f64,
+    /// The point's own run variance `u^2` (N^2 or N^2 m^2), which adds to the pooled
+    /// model's.
+    pub run_variance: f64,
+}
 
 /// A known noise model for one series: the pooled model's standard deviation of a point
 /// from its fitted value, each point's own uncertainty (from its run's history), and the
@@ -195,7 +208,7 @@ fn nelder_mead(f: &dyn Fn(&[f64; 3]) -> f64, x0: [f64; 3], step: f64) -> [f64; 3
 mod tests {
     use super::*;
     use crate::fit::config::FitConfig;
-    use crate::fit::series::{fit_series_weighted, Residual, Term};
+    use crate::fit::series::{fit_series_weighted, Term};
 
     /// A small deterministic normal generator (xorshift64* and Box-Muller), independent of
     /// the synthetic batch's.

@@ -43,12 +43,25 @@ pub fn poor_counts(f: &CoefficientFile) -> PoorCounts {
     c
 }
 
-/// The series flagged inconsistent with the noise model, described with their chi2/dof.
-pub fn inconsistent(f: &CoefficientFile) -> Vec<String> {
+/// A flag a series can carry that the summary and the report list.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SeriesFlag {
+    /// Scatter improbable under the noise model (standard errors scaled).
+    Inconsistent,
+    /// No more points than terms: nothing checks the values.
+    Unverifiable,
+}
+
+/// The series carrying `flag`, described with their chi2/dof and points.
+pub fn flagged(f: &CoefficientFile, flag: SeriesFlag) -> Vec<String> {
     let mut out = Vec::new();
     for set in &f.sets {
         for (i, st) in set.stats.iter().enumerate() {
-            if st.inconsistent {
+            let on = match flag {
+                SeriesFlag::Inconsistent => st.inconsistent,
+                SeriesFlag::Unverifiable => st.unverifiable,
+            };
+            if on {
                 out.push(format!(
                     "rudder {} deg, axis {}, direction {}, {}: chi2/dof {:.2} over {} points",
                     set.set.rudder_deg,
@@ -167,16 +180,20 @@ fn poor_section(f: &CoefficientFile) -> String {
     s
 }
 
-/// The series flagged inconsistent with the noise model (empty when none).
+/// The series flagged inconsistent with the noise model, and those that nothing could
+/// check (empty when none).
 fn inconsistent_section(f: &CoefficientFile) -> String {
     let mut s = String::new();
-    let bad = inconsistent(f);
-    if !bad.is_empty() {
-        let _ = writeln!(
-            s,
-            "## Series inconsistent with the noise model ({})\n\nTheir scatter is improbable under the pooled noise model and their points' own uncertainties; their standard errors are scaled by their own residual scale sqrt(chi2/dof).\n",
-            bad.len()
-        );
+    let sections = [
+        (SeriesFlag::Inconsistent, "Series inconsistent with the noise model", "Their scatter is improbable under the pooled noise model and their points' own uncertainties; their standard errors are scaled by their own residual scale sqrt(chi2/dof)."),
+        (SeriesFlag::Unverifiable, "Unverifiable series", "No more points than terms (runs excluded or missing): neither an outlier test nor a consistency test was possible, so nothing checks these values. Add runs at the set's missing speeds."),
+    ];
+    for (flag, title, why) in sections {
+        let bad = flagged(f, flag);
+        if bad.is_empty() {
+            continue;
+        }
+        let _ = writeln!(s, "## {title} ({})\n\n{why}\n", bad.len());
         for b in &bad {
             let _ = writeln!(s, "- {b}");
         }
@@ -225,6 +242,9 @@ fn flags(st: &hydrosim::coefficients::TermStats) -> String {
         flags.push(
             "INCONSISTENT with the noise model: standard errors scaled by sqrt(chi2/dof)".into(),
         );
+    }
+    if st.unverifiable {
+        flags.push("UNVERIFIABLE: no more points than terms".into());
     }
     flags.join("; ")
 }

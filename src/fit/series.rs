@@ -7,7 +7,7 @@ use super::config::FitConfig;
 use super::estimate::inference::Verdict;
 use super::estimate::loo::{self, KnownModel};
 use super::estimate::{self, constraints, Estimate, PointCovariance};
-use super::noise::KnownNoise;
+use super::noise::{KnownNoise, Residual};
 use hydrosim::coefficients::{DroppedPoint, TermStats};
 
 /// What a series' term is, which decides how it is fitted.
@@ -19,20 +19,6 @@ pub enum Term {
     Cross,
     /// Fixed at 0 by the configuration (`[fit] zero`): not fitted.
     FixedZero,
-}
-
-/// A point of a final fit, for the noise model: fitted value, residual and leverage.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Residual {
-    /// Fitted value, N or N m.
-    pub fitted: f64,
-    /// Residual, N or N m.
-    pub resid: f64,
-    /// Leverage (diagonal of the weighted hat matrix), 0..1.
-    pub leverage: f64,
-    /// The point's own run variance `u^2` (N^2 or N^2 m^2), which adds to the pooled
-    /// model's.
-    pub run_variance: f64,
 }
 
 /// A fitted series: `[L, Q]`, its statistics and the residuals of the points kept.

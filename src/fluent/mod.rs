@@ -10,6 +10,7 @@
 //! with an error that says what was found.
 
 pub mod force_report;
+mod names;
 pub mod report_file;
 pub mod xy;
 
@@ -95,18 +96,4 @@ pub fn parse_bytes(bytes: &[u8], path: &Path) -> Result<FluentFile> {
 /// Read and parse a Fluent export from disk.
 pub fn read(path: &Path) -> Result<FluentFile> {
     parse(&read_text(path)?, path)
-}
-
-/// The double-quoted strings of a line, in order (`"a b" "c(d)"` gives `a b`, `c(d)`).
-/// Returns `None` when a quote is left open.
-pub(crate) fn quoted_names(line: &str) -> Option<Vec<String>> {
-    let mut out = Vec::new();
-    let mut rest = line;
-    while let Some(start) = rest.find('"') {
-        let after = &rest[start + 1..];
-        let end = after.find('"')?;
-        out.push(after[..end].to_string());
-        rest = &after[end + 1..];
-    }
-    Some(out)
 }

@@ -10,7 +10,7 @@
 //! 7-digit numbers, a step-0 row (kept; callers decide), restarts that repeat indices (the
 //! later row wins), a truncated last row (dropped and reported), CRLF line ends.
 
-use super::quoted_names;
+use super::names::quoted_names;
 use crate::error::{parse_f64, Error, ErrorKind, Result};
 use std::collections::BTreeMap;
 use std::path::Path;

@@ -12,7 +12,7 @@
 //!
 //! Several blocks, tab or space separated, x not necessarily monotonic, one-point blocks.
 
-use super::quoted_names;
+use super::names::quoted_names;
 use crate::error::{parse_f64, Error, Result};
 use std::path::Path;
 

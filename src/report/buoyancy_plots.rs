@@ -160,8 +160,8 @@ pub fn crosscheck(r: &Report, path: &Path) -> Result<PathBuf> {
             .collect();
         let n = r.poses.len() as f64;
         for (cell, (name, e, tol)) in root.split_evenly((1, 2)).iter().zip([
-            ("volume error (relative)", &ev, r.tolerance.0),
-            ("centre of buoyancy error [m]", &ep, r.tolerance.1),
+            ("volume error (relative)", &ev, r.tolerance.volume_rel),
+            ("centre of buoyancy error [m]", &ep, r.tolerance.position_m),
         ]) {
             let hi = e.iter().fold(tol, |a, &v| a.max(v));
             let mut c = ChartBuilder::on(cell)

@@ -3,9 +3,9 @@
 //! Every writer prints numbers as Fluent does (`%g` with the format's digits).
 
 use super::history::{cfd_components, history};
+use super::options::{Rng, SynthOptions};
 use super::quirks::{Format, Layout, Quirks, RunName};
-use super::{Rng, SynthOptions};
-use crate::batch::config::FrameMap;
+use crate::batch::frame::FrameMap;
 use hydrosim::frame::Vec3;
 use std::fmt::Write as _;
 

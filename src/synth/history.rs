@@ -2,8 +2,8 @@
 //! values, with the ways real runs fail to (oscillating, drifting, stopped early), and the
 //! CFD-frame components whose history settles to a body-frame force about CO.
 
-use super::Rng;
-use crate::batch::config::FrameMap;
+use super::options::Rng;
+use crate::batch::frame::{CfdVec, FrameMap};
 use hydrosim::frame::{cross, Vec3};
 
 /// How a run's history is made.
@@ -37,10 +37,10 @@ impl History {
 pub(super) fn cfd_components(frame: &FrameMap, tau: [f64; 6], centre_cfd: Vec3) -> [f64; 6] {
     let f_b = [tau[0], tau[1], tau[2]];
     let m_co = [tau[3], tau[4], tau[5]];
-    let shift = cross(frame.point_to_body(centre_cfd), f_b);
+    let shift = cross(frame.point_to_body(CfdVec(centre_cfd)), f_b);
     let m_c = [m_co[0] - shift[0], m_co[1] - shift[1], m_co[2] - shift[2]];
-    let f = frame.to_cfd(f_b);
-    let m = frame.to_cfd(m_c);
+    let CfdVec(f) = frame.to_cfd(f_b);
+    let CfdVec(m) = frame.to_cfd(m_c);
     [f[0], f[1], f[2], m[0], m[1], m[2]]
 }
 

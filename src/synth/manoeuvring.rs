@@ -14,8 +14,9 @@
 //! carries an outlier on a lift component (value x 1 +- 20..30 %). Placed by a second stream
 //! seeded by the batch's seed.
 
+use super::history::History;
+use super::options::Rng;
 use super::quirks::{Format, Quirks, RunName};
-use super::{History, Rng};
 use crate::batch::manifest::Motion;
 use hydrosim::analytic::DragModel;
 use hydrosim::coefficients::manoeuvring::{added_mass_coupling, Plane, Regressor};
@@ -283,7 +284,11 @@ impl Layout {
     /// while their oscillation is still visible (as the single-axis runs) and one run that
     /// drifts; in the example's style every history settles. The outlier goes on a lift
     /// component of a run that does not drift (value x 1 +- 20..30 %).
-    pub fn plan(seed: u64, realism: Option<&super::Realism>, runs: &[CombinedRun]) -> Self {
+    pub fn plan(
+        seed: u64,
+        realism: Option<&super::options::Realism>,
+        runs: &[CombinedRun],
+    ) -> Self {
         let n = runs.len();
         let mut rng = Rng(seed ^ 0x6d61_6e6f_6575_7672);
         let mut history = vec![History::Settles; n];

@@ -7,7 +7,7 @@
 
 use super::history::History;
 use super::realism::OutlierKind;
-use crate::batch::config::{CfdAxis, FrameMap};
+use crate::batch::frame::{CfdAxis, CfdVec, FrameMap};
 use hydrosim::frame::{Direction, Vec3};
 
 /// The rudder angles of the example, degrees.
@@ -92,7 +92,7 @@ impl RunKey {
         let mut inflow_cfd = [0.0; 3];
         inflow_cfd[self.axis.index()] = self.inflow.sign() * self.speed_mps;
         frame
-            .to_body(inflow_cfd)
+            .to_body(CfdVec(inflow_cfd))
             .map(|v| if v == 0.0 { 0.0 } else { -v })
     }
 }

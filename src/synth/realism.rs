@@ -3,8 +3,7 @@
 //! second random stream so that the measurement noise stays that of the same seed.
 
 use super::history::History;
-use super::Realism;
-use super::{Rng, SynthOptions};
+use super::options::{Realism, Rng, SynthOptions};
 
 /// Where a realistic batch puts its quirks: per run (in manifest order) the history, an
 /// outlier (component and how it is applied) and the column order of report files.

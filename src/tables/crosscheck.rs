@@ -48,8 +48,27 @@ pub struct Report {
     pub poses: Vec<PoseCheck>,
     /// Volume scale used for relative errors: per pose (CAD) or the hull's total (mesh).
     pub volume_scale: Option<f64>,
-    /// Tolerances: relative volume, absolute position (m).
-    pub tolerance: (f64, f64),
+    /// Tolerances.
+    pub tolerance: Tolerance,
+}
+
+/// How far a checked pose may be from its reference.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tolerance {
+    /// Displaced volume, relative to the report's volume scale.
+    pub volume_rel: f64,
+    /// Centre of buoyancy, m.
+    pub position_m: f64,
+}
+
+impl Default for Tolerance {
+    /// 1e-3 of the volume, 1 mm.
+    fn default() -> Self {
+        Tolerance {
+            volume_rel: 1e-3,
+            position_m: 1e-3,
+        }
+    }
 }
 
 impl Report {
@@ -62,8 +81,8 @@ impl Report {
         self.poses
             .iter()
             .filter(|p| {
-                p.rel_volume_error(self.scale(p)) > self.tolerance.0
-                    || (p.reference.volume > 1e-9 && p.position_error() > self.tolerance.1)
+                p.rel_volume_error(self.scale(p)) > self.tolerance.volume_rel
+                    || (p.reference.volume > 1e-9 && p.position_error() > self.tolerance.position_m)
             })
             .collect()
     }
@@ -113,9 +132,9 @@ impl Report {
             self.what,
             self.poses.len(),
             v,
-            self.tolerance.0,
+            self.tolerance.volume_rel,
             x,
-            self.tolerance.1,
+            self.tolerance.position_m,
             if f == 0 { "pass".to_string() } else { format!("{f} poses beyond tolerance") }
         )
     }
@@ -152,7 +171,7 @@ impl Computed<'_> {
 
 /// Compare CAD measurements (`z0_m,theta_deg,volume_m3,xb_m,zb_m`; other columns ignored,
 /// `#` comment lines allowed; body frame, CO origin, z down) with the quadrature or a mesh.
-pub fn against_cad(computed: Computed<'_>, path: &Path, tolerance: (f64, f64)) -> Result<Report> {
+pub fn against_cad(computed: Computed<'_>, path: &Path, tolerance: Tolerance) -> Result<Report> {
     let body = computed.body();
     let text = crate::error::read_text(path)?;
     let mut rdr = csv::ReaderBuilder::new()
@@ -218,7 +237,7 @@ pub fn against_cad(computed: Computed<'_>, path: &Path, tolerance: (f64, f64)) -
 /// Compare a mesh of the hull (body frame) with the quadrature over a grid of poses:
 /// 13 depths across the hull's bounding radius x pitch -90 to 90 at 15 degrees. Volume errors
 /// are relative to the hull's total volume.
-pub fn against_mesh(hull: &Hull, mesh: &MeshBody, tolerance: (f64, f64)) -> Report {
+pub fn against_mesh(hull: &Hull, mesh: &MeshBody, tolerance: Tolerance) -> Report {
     let rb = hull.bounding_radius();
     let mut poses = Vec::new();
     for i in 0..13 {

@@ -3,6 +3,7 @@
 //! [`hydrosim::hydrostatics`], so the simulator can call it at every step.
 
 pub mod crosscheck;
+mod geometry;
 pub mod mesh;
 pub mod stl;
 

@@ -2,7 +2,9 @@
 //! in the file, writing, and the mesh of an axisymmetric hull. Their hydrostatics are in
 //! [`super::mesh`].
 
+use super::geometry::sub;
 use crate::error::{Error, Result};
+use hydrosim::frame::cross;
 use hydrosim::hull::Hull;
 use std::path::Path;
 
@@ -179,8 +181,6 @@ pub fn write_binary(tris: &[Tri], path: &Path, header: &str) -> Result<()> {
     }
     crate::io::write_atomic(path, &b)
 }
-
-use super::mesh::{cross, sub};
 
 fn normal(t: &Tri) -> [f64; 3] {
     let n = cross(sub(t[1], t[0]), sub(t[2], t[0]));

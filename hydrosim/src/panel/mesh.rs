@@ -167,6 +167,21 @@ pub fn panels(hull: &Hull, n: usize) -> Vec<Panel> {
     out
 }
 
+/// The hull's wetted surface, from its meridian panels (kept here so that `hull` needs no
+/// panel code).
+impl Hull {
+    /// Wetted surface of the fully submerged hull, m^2: the meridian revolved about the axis,
+    /// flat ends and steps included (`2 pi r ds` over 20,000 straight panels of the
+    /// meridian, [`panels`]: exact for cylinders, cones and flat ends,
+    /// and within about 1e-8 of a curved profile's surface).
+    pub fn wetted_surface(&self) -> f64 {
+        panels(self, 20_000)
+            .iter()
+            .map(|p| 2.0 * std::f64::consts::PI * p.midpoint()[1] * p.length())
+            .sum()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,7 +1,8 @@
 //! The autopilots inside the model: the actuator rates they command from the state, and the
 //! heading gains designed from the model itself.
 
-use super::{Commands, Model};
+use super::model::Model;
+use super::types::Commands;
 use crate::autopilot::{angle_error, AutopilotSettings, DepthGains, HeadingGains};
 use crate::dynamics;
 use crate::state::State;
@@ -13,19 +14,6 @@ pub(super) struct Rates {
     pub battery_m_s: f64,
     pub rudder_rad_s: f64,
     pub heading_error: f64,
-}
-
-/// The resolved autopilots of a model.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Autopilots {
-    /// The scenario's settings (pitch gains).
-    pub settings: AutopilotSettings,
-    /// The heading gains (designed from the model unless the scenario gives them), or why
-    /// there are none (a rudder that makes no yaw moment; a model that cannot be evaluated
-    /// at the design speed).
-    pub heading: Result<HeadingGains, String>,
-    /// The depth gains (designed from the model's heave mass).
-    pub depth: DepthGains,
 }
 
 impl Model {

@@ -2,11 +2,13 @@
 //! they end, the integration runs from breakpoint to breakpoint (outputs, events, actuator
 //! ends), and a row is recorded at every output time.
 
-use super::{initial_state, Commands, Model, Row, SimError, State, Trajectory, NSTATE};
+use super::model::Model;
+use super::types::{initial_state, Commands, Row, SimError, Trajectory};
 use crate::dynamics;
 use crate::integrate::{self, Tolerances};
 use crate::robot::Robot;
 use crate::scenario::{Action, Event, IntegratorChoice, Scenario};
+use crate::state::{State, NSTATE};
 
 /// Pending ends of actuator motions: (time s, exact end value).
 #[derive(Debug, Clone, Copy, Default)]

@@ -16,7 +16,8 @@
 //! Derivatives are taken at the given state with steps of 1e-6 (m/s, rad/s), so a term that
 //! is not smooth at v = r = 0 (a `v |v|` drag) contributes its one-sided slope 0.
 
-use super::{Commands, Model, SimError};
+use super::model::Model;
+use super::types::{Commands, SimError};
 use crate::dynamics;
 use crate::state::State;
 

@@ -1,7 +1,7 @@
 //! What is left of a start-up transient in a window: the least-squares trend, an
 //! exponential decay fitted to the window, and the residual transient they imply.
 
-use super::effective_samples;
+use super::uncertainty::effective_samples;
 
 /// The least-squares trend of `(xs, ys)`: the change across it along the trend line, and
 /// the slope's t statistic with its standard error from the residuals, inflated by their

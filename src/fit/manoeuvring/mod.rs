@@ -31,7 +31,7 @@ mod prediction;
 pub mod report;
 mod series;
 
-use super::config::{FitConfig, QuadraticTerms};
+use super::config::QuadraticTerms;
 use crate::batch::Batch;
 use crate::fit::estimate::inference::{nested_p, verdict};
 use crate::fit::estimate::loo::{self, KnownModel};
@@ -39,34 +39,13 @@ use crate::fit::estimate::Estimate;
 use hydrosim::coefficients::manoeuvring::{
     DerivativeFit, DroppedRun, Manoeuvring, ManoeuvringPoint, Plane, PlaneFit, Regressor, TermTest,
 };
-use hydrosim::coefficients::{CoefficientFile, NoiseModel};
+use hydrosim::coefficients::CoefficientFile;
 use hydrosim::frame::ForceComponent;
 use prediction::Gradient;
-use series::{Series, Tested};
+use series::{Context, Point, Series, Tested};
 
 /// How the section's derivatives were fitted, for the file.
 const METHOD: &str = "generalised least squares of (tau - single-axis prediction) on the plane's terms, pooled over the rudder angles; point covariance: noise model sigma(tau)^2 + the run's own u^2 + the single-axis sets' covariance propagated to the prediction; leave-one-out outliers (Bonferroni over the combined points); optional v|v|, r|r| (w|w|, q|q|) terms tested by likelihood ratio and fitted as [fit] manoeuvring_quadratic says";
-
-/// One combined run ready to fit.
-pub(super) struct Point {
-    /// What the file records of it.
-    record: ManoeuvringPoint,
-    /// The gradient of its single-axis prediction with respect to the sets' coefficients.
-    gradient: Gradient,
-}
-
-/// What the fits of every component share.
-pub(super) struct Context<'a> {
-    cfg: &'a FitConfig,
-    noise: Option<&'a NoiseModel>,
-    /// Points the outlier test is repeated over.
-    family: usize,
-    /// Optional terms tested over the batch: an optional term is kept at `noise_alpha /
-    /// optional_tests` (Bonferroni). Kept at `noise_alpha` each, a batch of eight tests would
-    /// take a spurious term one time in twelve, and a term kept because its estimate came out
-    /// large drags the lift term it is correlated with by as much (post-selection bias).
-    optional_tests: usize,
-}
 
 /// Fit component `c` of `plane` over `points`; `None` when the runs identify none of its
 /// terms.

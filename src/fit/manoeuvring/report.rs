@@ -12,6 +12,9 @@ fn flags(d: &DerivativeFit) -> String {
     if d.inconsistent {
         f.push("inconsistent".to_string());
     }
+    if d.unverifiable {
+        f.push("unverifiable".to_string());
+    }
     if !d.dropped.is_empty() {
         f.push(format!("{} dropped", d.dropped.len()));
     }

@@ -3,11 +3,34 @@
 //! with the residual variance when there is no noise model), with the single-axis
 //! prediction's shared error as the low-rank part of the points' covariance.
 
-use super::{Context, Point};
+use super::prediction::Gradient;
+use crate::fit::config::FitConfig;
 use crate::fit::estimate::loo;
 use crate::fit::estimate::{self, Estimate, PointCovariance};
-use hydrosim::coefficients::manoeuvring::Regressor;
+use hydrosim::coefficients::manoeuvring::{ManoeuvringPoint, Regressor};
+use hydrosim::coefficients::NoiseModel;
 use hydrosim::frame::ForceComponent;
+
+/// One combined run ready to fit.
+pub(super) struct Point {
+    /// What the file records of it.
+    pub record: ManoeuvringPoint,
+    /// The gradient of its single-axis prediction with respect to the sets' coefficients.
+    pub gradient: Gradient,
+}
+
+/// What the fits of every component share.
+pub(super) struct Context<'a> {
+    pub cfg: &'a FitConfig,
+    pub noise: Option<&'a NoiseModel>,
+    /// Points the outlier test is repeated over.
+    pub family: usize,
+    /// Optional terms tested over the batch: an optional term is kept at `noise_alpha /
+    /// optional_tests` (Bonferroni). Kept at `noise_alpha` each, a batch of eight tests would
+    /// take a spurious term one time in twelve, and a term kept because its estimate came out
+    /// large drags the lift term it is correlated with by as much (post-selection bias).
+    pub optional_tests: usize,
+}
 
 /// The largest condition number of the whitened design accepted: beyond it the columns are
 /// not identified by the runs.

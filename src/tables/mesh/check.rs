@@ -3,7 +3,9 @@
 //! no degenerate facet, no two facets crossing, and a positive enclosed volume (facets face
 //! out). Facets are numbered from 1 in the order of the file.
 
-use super::{cross, dot, norm, sub, Mesh};
+use super::model::Mesh;
+use crate::tables::geometry::{dot, norm, sub};
+use hydrosim::frame::cross;
 use std::collections::HashMap;
 use std::fmt;
 
@@ -252,6 +254,21 @@ fn triangles_cross(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> bool {
         || (0..3).any(|k| segment_crosses(b[k], b[(k + 1) % 3], a))
 }
 
+/// The facets whose cell boxes (`boxes`, inclusive integer cell ranges) touch each cell.
+fn cell_members(boxes: &[([i64; 3], [i64; 3])]) -> HashMap<[i64; 3], Vec<u32>> {
+    let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
+    for (f, (a, b)) in boxes.iter().enumerate() {
+        for i in a[0]..=b[0] {
+            for j in a[1]..=b[1] {
+                for k in a[2]..=b[2] {
+                    grid.entry([i, j, k]).or_default().push(f as u32);
+                }
+            }
+        }
+    }
+    grid
+}
+
 /// Pairs of facets in the same cell of a uniform grid (cell about twice the mean facet
 /// size), each pair tested once, in the cell where their boxes' overlap begins.
 fn self_intersection(mesh: &Mesh) -> Result<(), MeshDefect> {
@@ -296,16 +313,7 @@ fn self_intersection(mesh: &Mesh) -> Result<(), MeshDefect> {
         cell *= 2.0;
         boxes = cells(cell);
     }
-    let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
-    for (f, (a, b)) in boxes.iter().enumerate() {
-        for i in a[0]..=b[0] {
-            for j in a[1]..=b[1] {
-                for k in a[2]..=b[2] {
-                    grid.entry([i, j, k]).or_default().push(f as u32);
-                }
-            }
-        }
-    }
+    let grid = cell_members(&boxes);
     let mut worst: Option<(usize, usize)> = None;
     for (c, members) in &grid {
         for (x, &fi) in members.iter().enumerate() {

@@ -9,7 +9,9 @@
 //! edge-midpoint rule is exact. The waterplane is the polygon the cut segments close; its
 //! area and centroid come from the shoelace formula over those segments.
 
-use super::{cross, sub, Attitude, Mesh, MeshBuoyancy, Pose};
+use super::model::{Attitude, Mesh, MeshBuoyancy, Pose};
+use crate::tables::geometry::sub;
+use hydrosim::frame::cross;
 
 /// Displaced volume, centre of buoyancy, waterplane area and centre of flotation of `mesh`
 /// at `pose`, by clipping every facet.

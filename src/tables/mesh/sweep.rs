@@ -21,7 +21,7 @@
 //! lid closing the wet region, `A_wp = sum over the wet surface of int n_z dA`, and
 //! `A_wp a_f = sum int a n_z dA` (likewise b), so it costs nothing extra.
 
-use super::{Attitude, Mesh, MeshBuoyancy};
+use super::model::{Attitude, Mesh, MeshBuoyancy};
 use hydrosim::table::GridAxis;
 
 /// Integrals of one (part of a) facet in rotated coordinates: `N_z` times the means of

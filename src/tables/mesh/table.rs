@@ -2,7 +2,8 @@
 //! core over the attitudes, and their files: JSON and CSV of every quantity, and the
 //! zero-heel slice as the simulator's [`BuoyancyTable`].
 
-use super::{sweep, Attitude, Mesh};
+use super::model::{Attitude, Mesh, MeshBuoyancy};
+use super::sweep;
 use crate::error::{Error, Result};
 use hydrosim::table::{BuoyancyTable, GridAxis, MeshSource, TABLE_SCHEMA, TABLE_VERSION};
 use serde::{Deserialize, Serialize};
@@ -73,7 +74,7 @@ impl MeshTable {
             (0..nt).flat_map(|j| (0..nh).map(move |k| (j, k))).collect();
         let threads = threads.clamp(1, attitudes.len().max(1));
         let floor = sweep::waterplane_floor(mesh);
-        let columns: Vec<Vec<(usize, Vec<super::MeshBuoyancy>)>> = std::thread::scope(|s| {
+        let columns: Vec<Vec<(usize, Vec<MeshBuoyancy>)>> = std::thread::scope(|s| {
             let handles: Vec<_> = (0..threads)
                 .map(|w| {
                     let attitudes = &attitudes;

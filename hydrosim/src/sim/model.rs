@@ -1,0 +1,398 @@
+//! The model a scenario runs: the robot, damping, lift, added mass, restoring and
+//! autopilots, and the state derivative.
+
+use crate::added_mass;
+use crate::analytic::DragModel;
+use crate::coefficients::CoefficientFile;
+use crate::dynamics::{self, Mat6};
+use crate::frame::Vec3;
+use crate::hydrostatics::{self, Buoyancy};
+use crate::lift::Lift;
+use crate::robot::{MassProperties, Robot};
+use crate::scenario::{Action, DampingChoice, RestoringChoice, Scenario};
+use crate::table::{BuoyancyTable, GridAxis};
+
+use super::measured;
+use super::types::{initial_state, Commands, Damping, Forces, Restoring, SimError};
+use crate::autopilot::Autopilots;
+use crate::coefficients::manoeuvring::{Plane, Planes};
+use crate::state::State;
+
+/// The unit vector in the body y-z plane along the lateral part of world-down `d_b` (body z
+/// when the hull is level in roll and pitch is vertical).
+fn lateral_unit(d_b: Vec3) -> Vec3 {
+    let lat = (d_b[1] * d_b[1] + d_b[2] * d_b[2]).sqrt();
+    if lat > 1e-12 {
+        [0.0, d_b[1] / lat, d_b[2] / lat]
+    } else {
+        [0.0, 0.0, 1.0]
+    }
+}
+
+/// Everything the derivative needs besides the state.
+pub struct Model {
+    /// Robot parameters.
+    pub robot: Robot,
+    /// Damping. Build a new model rather than replace it: what its manoeuvring derivatives
+    /// replace is resolved from it (and `added_mass`) in [`Model::with_table`].
+    pub damping: Damping,
+    /// Body lift and the rudder at its effective angle (with either damping).
+    pub lift: Lift,
+    /// Added mass `M_A`.
+    pub added_mass: Mat6,
+    /// Restoring.
+    pub restoring: Restoring,
+    /// The autopilots (engaged by `heading`, `depth` and `pitch` events).
+    pub autopilot: Autopilots,
+    /// What the coefficient file's measured manoeuvring derivatives replace, resolved from
+    /// `damping` and `added_mass` when the model is built.
+    measured: measured::Measured,
+}
+
+/// How the scenario's buoyancy is evaluated: its table (which must span pitch -90 to 90
+/// degrees), a table of the hull computed here, the quadrature at every step, or none.
+fn restoring_of(s: &Scenario, table: Option<BuoyancyTable>) -> Result<Restoring, SimError> {
+    Ok(match (s.restoring, table) {
+        (RestoringChoice::Table, Some(t)) => {
+            let th = t.theta_deg;
+            if th.start > -90.0 + 1e-9 || th.end() < 90.0 - 1e-9 {
+                return Err(SimError::BuoyancyTable(format!(
+                    "it spans pitch {} to {} deg: expected -90 to 90",
+                    th.start,
+                    th.end()
+                )));
+            }
+            Restoring::Table(Box::new(t))
+        }
+        (RestoringChoice::Table, None) => {
+            if let Some(f) = &s.buoyancy_table {
+                return Err(SimError::BuoyancyTable(format!(
+                    "the scenario names {f}: load it and build the model with Model::with_table"
+                )));
+            }
+            let rb = (s.robot.hull.bounding_radius() * 1000.0).ceil() / 1000.0;
+            Restoring::Table(Box::new(BuoyancyTable::compute(
+                &s.robot.hull,
+                GridAxis::new(-rb, rb, 0.001),
+                GridAxis::new(-90.0, 90.0, 1.0),
+            )))
+        }
+        (RestoringChoice::Quadrature, _) => Restoring::Quadrature,
+        (RestoringChoice::None, _) => Restoring::None,
+    })
+}
+
+impl Model {
+    /// Build the model of a scenario; `coefficients` is the loaded file when the scenario
+    /// uses CFD damping. A scenario that names a `buoyancy_table` needs [`Model::with_table`].
+    pub fn new(s: &Scenario, coefficients: Option<CoefficientFile>) -> Result<Self, SimError> {
+        Self::with_table(s, coefficients, None)
+    }
+
+    /// Build the model with a loaded buoyancy table (the scenario's `buoyancy_table`) for
+    /// `restoring = "table"`; without one the table is made from the robot's hull. The table
+    /// must span pitch -90 to 90 degrees: the simulator looks up every attitude.
+    pub fn with_table(
+        s: &Scenario,
+        coefficients: Option<CoefficientFile>,
+        table: Option<BuoyancyTable>,
+    ) -> Result<Self, SimError> {
+        let (damping, added_mass) = match s.damping {
+            DampingChoice::Cfd => {
+                let c = coefficients.ok_or_else(|| {
+                    SimError::Coefficients(
+                        "damping = \"cfd\" needs a coefficient file (coefficients = \"...\")"
+                            .into(),
+                    )
+                })?;
+                let am = c.added_mass.matrix;
+                (Damping::Cfd(Box::new(c)), am)
+            }
+            DampingChoice::Analytic => {
+                let m = DragModel {
+                    density: s.robot.density_kg_m3,
+                    ..s.analytic.clone()
+                };
+                let am = added_mass::matrix(&s.robot.hull, s.robot.density_kg_m3, &s.added_mass)?;
+                (Damping::Analytic(m), am)
+            }
+        };
+        let restoring = restoring_of(s, table)?;
+        let drag = DragModel {
+            density: s.robot.density_kg_m3,
+            ..s.analytic.clone()
+        };
+        let lift = Lift::new(&s.lift, &s.robot, &drag);
+        let measured = measured::Measured::of(&damping, &added_mass);
+        let mut model = Model {
+            robot: s.robot.clone(),
+            damping,
+            lift,
+            added_mass,
+            measured,
+            restoring,
+            autopilot: Autopilots {
+                settings: s.autopilot.clone(),
+                heading: Err("not designed yet".into()),
+                depth: crate::autopilot::DepthGains::default(),
+            },
+        };
+        let y0 = initial_state(s);
+        model.autopilot.depth = model.design_depth(&s.autopilot, &y0);
+        model.autopilot.heading = model.design_heading(&s.autopilot, &y0);
+        // Only a scenario that steers by heading needs a rudder that turns the robot.
+        if let Err(why) = &model.autopilot.heading {
+            if s.events.iter().any(|e| e.action == Action::Heading) {
+                return Err(SimError::Coefficients(format!("heading autopilot: {why}")));
+            }
+        }
+        Ok(model)
+    }
+
+    /// Buoyancy and its centre (body frame) with CO at depth `z0` and world-down `d_b`
+    /// expressed in the body frame. The hull is axisymmetric, so only the elevation of its
+    /// axis matters; the centre is rotated about x into the plane of `d_b`.
+    pub fn buoyancy(&self, z0: f64, d_b: Vec3) -> Buoyancy {
+        let elev = (-d_b[0]).clamp(-1.0, 1.0).asin();
+        match &self.restoring {
+            Restoring::Table(t) => t.lookup(z0, elev),
+            Restoring::Quadrature => hydrostatics::submerged(&self.robot.hull, z0, elev),
+            Restoring::None => Buoyancy::default(),
+        }
+    }
+
+    /// Gravity and buoyancy about CO (body frame), the buoyancy (N) and its centre, with
+    /// world-down `d_b` in body axes and `e = lateral_unit(d_b)`. The zero-roll centre
+    /// `(x_B, z_B')` of the table or the quadrature is rotated into the plane of `d_b`.
+    pub(super) fn restoring(
+        &self,
+        y: &State,
+        mp: &MassProperties,
+        d_b: Vec3,
+        e: Vec3,
+    ) -> ([f64; 6], f64, Vec3) {
+        if matches!(self.restoring, Restoring::None) {
+            return ([0.0; 6], 0.0, [0.0; 3]);
+        }
+        let r = &self.robot;
+        let g = r.gravity_m_s2;
+        let b = self.buoyancy(y.depth_m(), d_b);
+        let cob = [b.xb, b.zb * e[1], b.zb * e[2]];
+        let buoy_n = r.density_kg_m3 * g * b.volume;
+        let fg = d_b.map(|v| v * mp.mass * g);
+        let fb = d_b.map(|v| -v * buoy_n);
+        let wg = dynamics::wrench(fg, mp.cog);
+        let wb = dynamics::wrench(fb, cob);
+        (std::array::from_fn(|i| wg[i] + wb[i]), buoy_n, cob)
+    }
+
+    /// Damping about CO (body frame): the coefficient file's, or the analytic model's
+    /// translational terms plus its strip-theory rotational terms; and the lift: the file's
+    /// manoeuvring derivatives in the planes they hold ([`Model::measured_planes_at`]), the
+    /// analytic lift in the others.
+    pub(super) fn damping(&self, y: &State) -> Result<[f64; 6], SimError> {
+        let nu = y.velocity;
+        let measured = self.measured_planes_at(&nu);
+        let lift = self.lift.force_in(nu, y.rudder_rad, measured.complement());
+        let base = match &self.damping {
+            Damping::Cfd(f) => {
+                let mut t = f
+                    .damping(nu, y.rudder_rad)
+                    .map_err(|e| SimError::Coefficients(e.to_string()))?;
+                if let Some(m) = &f.manoeuvring {
+                    let d = m.force(nu, measured);
+                    for i in 0..6 {
+                        t[i] += d[i];
+                    }
+                }
+                t
+            }
+            Damping::Analytic(m) => {
+                let t = m.force(y.rudder_rad, [nu[0], nu[1], nu[2]]);
+                let rd = m.rotational_damping();
+                std::array::from_fn(|i| {
+                    if i < 3 {
+                        t[i]
+                    } else {
+                        let w = nu[i];
+                        t[i] + rd.linear[i - 3] * w + rd.quadratic[i - 3] * w * w.abs()
+                    }
+                })
+            }
+        };
+        Ok(std::array::from_fn(|i| base[i] + lift[i]))
+    }
+
+    /// Add the floor's penalty contact (body frame about CO) to `control`: at the lowest rim
+    /// point of nine hull stations (along `e = lateral_unit(d_b)`), a spring and a damper
+    /// push up wherever the point is below the floor.
+    pub(super) fn add_floor_contact(
+        &self,
+        y: &State,
+        rot: &dynamics::Mat3,
+        e: Vec3,
+        control: &mut [f64; 6],
+    ) {
+        let r = &self.robot;
+        let nu = y.velocity;
+        let [k, cd] = r.floor_contact;
+        let (xa, xf) = r.hull.extent();
+        for s in 0..=8 {
+            let x = xa + (xf - xa) * s as f64 / 8.0;
+            let rad = r.hull.radius(x);
+            let pb = [x, rad * e[1], rad * e[2]];
+            let pw = dynamics::mul(rot, pb);
+            let pen = y.depth_m() + pw[2] - r.floor_depth_m;
+            if pen > 0.0 {
+                // Velocity of the point in the world frame, vertical component.
+                let vb = {
+                    let w = [nu[3], nu[4], nu[5]];
+                    let wx = crate::frame::cross(w, pb);
+                    [nu[0] + wx[0], nu[1] + wx[1], nu[2] + wx[2]]
+                };
+                let vz = dynamics::mul(rot, vb)[2];
+                let fz = (k * pen + cd * vz).max(0.0);
+                let fb = dynamics::transpose_mul(rot, [0.0, 0.0, -fz]);
+                let w = dynamics::wrench(fb, pb);
+                for i in 0..6 {
+                    control[i] += w[i];
+                }
+            }
+        }
+    }
+
+    /// The force terms at state `y` with actuator commands `c`.
+    pub fn forces(&self, y: &State, c: &Commands) -> Result<Forces, SimError> {
+        let r = &self.robot;
+        let rot = dynamics::rotation(&y.attitude);
+        let mp = r.mass_properties(y.ballast_kg, y.battery_x_m);
+        let d_b = dynamics::transpose_mul(&rot, [0.0, 0.0, 1.0]);
+        // The body y-z direction of world-down, for the centre of buoyancy and the floor.
+        let e = lateral_unit(d_b);
+        let (restoring, buoyancy_n, cob) = self.restoring(y, &mp, d_b, e);
+        let mut control = dynamics::wrench([c.thrust_n, 0.0, 0.0], r.thruster_position_m);
+        self.add_floor_contact(y, &rot, e, &mut control);
+        Ok(Forces {
+            damping: self.damping(y)?,
+            restoring,
+            control,
+            buoyancy_n,
+            cob,
+            mass: mp.mass,
+        })
+    }
+
+    /// The state derivative at time `t` (s; used in errors), as a [`State`] of rates.
+    pub fn derivative(&self, t: f64, y: &State, c: &Commands) -> Result<State, SimError> {
+        let r = &self.robot;
+        let f = self.forces(y, c)?;
+        let q = y.attitude;
+        let rot = dynamics::rotation(&q);
+        let nu = y.velocity;
+        let mp = r.mass_properties(y.ballast_kg, y.battery_x_m);
+        let m_rb = dynamics::rigid_body_mass(mp.mass, mp.cog, mp.inertia);
+        let cr = dynamics::coriolis_force(&m_rb, &nu);
+        let ca = self.added_mass_coriolis(&nu);
+        let mut m = m_rb;
+        for i in 0..6 {
+            for j in 0..6 {
+                m[i][j] += self.added_mass[i][j];
+            }
+        }
+        let rhs: [f64; 6] =
+            std::array::from_fn(|i| f.damping[i] + f.restoring[i] + f.control[i] - cr[i] - ca[i]);
+        let nu_dot = dynamics::solve6(&m, &rhs).ok_or(SimError::Singular(t))?;
+        let p_dot = dynamics::mul(&rot, [nu[0], nu[1], nu[2]]);
+        let q_dot = dynamics::quaternion_rate(&q, [nu[3], nu[4], nu[5]], r.quaternion_gain);
+        let rates = self.actuator_rates(y, c);
+        Ok(State {
+            position_m: p_dot,
+            attitude: q_dot,
+            velocity: nu_dot,
+            ballast_kg: rates.pump_kg_s,
+            battery_x_m: rates.battery_m_s,
+            rudder_rad: rates.rudder_rad_s,
+            heading_error_integral: rates.heading_error,
+        })
+    }
+}
+
+impl Model {
+    /// The planes whose analytic lift the coefficient file's measured manoeuvring derivatives
+    /// replace (none with analytic damping or without such a section).
+    pub fn measured_planes(&self) -> Planes {
+        self.measured.planes
+    }
+
+    /// The planes whose measured derivatives hold at body velocity `nu`: those of
+    /// [`Model::measured_planes`] when running ahead (`u > 0`, as the combined runs were
+    /// made); astern the analytic lift, whose trailing end is then the bow, and all of C_A
+    /// hold. Both vanish with `u`, so the switch at `u = 0` is continuous.
+    pub fn measured_planes_at(&self, nu: &[f64; 6]) -> Planes {
+        if nu[0] > 0.0 {
+            self.measured.planes
+        } else {
+            Planes::NONE
+        }
+    }
+
+    /// The added-mass Coriolis and centripetal force `C_A(nu) nu` (N, N m, about CO) the
+    /// dynamics subtract: all of it, less the part bilinear in u and a plane's velocities for
+    /// every plane whose measured derivatives already hold it (the Munk moment of a measured
+    /// `N_uv`; `includes_added_mass_coupling` of the file).
+    pub fn added_mass_coriolis(&self, nu: &[f64; 6]) -> [f64; 6] {
+        let mut ca = dynamics::coriolis_force(&self.added_mass, nu);
+        let measured = self.measured_planes_at(nu);
+        for (p, plane) in Plane::ALL.into_iter().enumerate() {
+            if !measured.contains(plane) {
+                continue;
+            }
+            for (k, i) in plane.velocity_indices().into_iter().enumerate() {
+                let scale = nu[0] * nu[i];
+                for (c, b) in ca.iter_mut().zip(&self.measured.coupling[p][k]) {
+                    *c -= scale * b;
+                }
+            }
+        }
+        ca
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::coefficients::manoeuvring::{added_mass_coupling, Plane};
+
+    #[test]
+    pub(super) fn the_coupling_is_bilinear_so_unit_vectors_rebuild_it() {
+        // A full symmetric M_A with off-diagonal terms, at an arbitrary velocity.
+        let m: [[f64; 6]; 6] = std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                if i == j {
+                    5.0 + i as f64
+                } else {
+                    0.3 / (1.0 + (i + j) as f64)
+                }
+            })
+        });
+        let nu = [1.3, -0.2, 0.15, 0.05, 0.4, -0.25];
+        for plane in Plane::ALL {
+            let direct = added_mass_coupling(&m, nu, plane);
+            let mut rebuilt = [0.0; 6];
+            for i in plane.velocity_indices() {
+                let mut e = [0.0; 6];
+                e[0] = 1.0;
+                e[i] = 1.0;
+                let b = added_mass_coupling(&m, e, plane);
+                for c in 0..6 {
+                    rebuilt[c] += nu[0] * nu[i] * b[c];
+                }
+            }
+            for c in 0..6 {
+                assert!(
+                    (direct[c] - rebuilt[c]).abs() < 1e-12,
+                    "{plane:?} {c}: {direct:?} {rebuilt:?}"
+                );
+            }
+        }
+    }
+}
