@@ -1,5 +1,6 @@
 //! One integration-test harness (one binary to link): readers, batch loading, CLI, properties.
 
+mod architecture;
 mod batch;
 mod cli;
 mod fit;
