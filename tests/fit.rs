@@ -111,7 +111,13 @@ pub fn agreement(f: &CoefficientFile, truth: &Truth) -> Agreement {
                 .iter()
                 .map(|p| {
                     f.noise_model.as_ref().map_or(1.0, |m| {
-                        1.0 / (m.sigma(i, s.set.force(p.nu)[i]).powi(2) + p.uncertainty[i].powi(2))
+                        1.0 / (m
+                            .sigma(
+                                hydrosim::frame::ForceComponent::ALL[i],
+                                s.set.force(p.nu)[i],
+                            )
+                            .powi(2)
+                            + p.uncertainty[i].powi(2))
                     })
                 })
                 .collect();
@@ -587,6 +593,37 @@ fn weighting_none_is_the_reports_ordinary_least_squares() {
     );
     let e = batch::load(dir.path()).unwrap_err().to_string();
     assert!(e.contains("batch.toml") && e.contains("huber"), "{e}");
+}
+
+#[test]
+fn rotational_damping_follows_the_batch_toml_hull() {
+    // A flat-ended cylinder twice the report's length named in [added_mass] hull: the strip
+    // theory's M_|q|q = N_|r|r = -rho Cd d L^4 / 64 (closed form, Cd 0.8745 of the file's
+    // source) is that of L = 2.4 m, 16 times the report's, and the source says whose.
+    let dir = crate::example_subset(
+        "0",
+        "x",
+        "[grid]\nallow_partial = true\n[added_mass]\nhull = \"long.toml\"\nmethod = \"strip-theory\"\n",
+    );
+    write(
+        dir.path(),
+        "long.toml",
+        "name = \"long\"\n[[piece]]\nkind = \"cylinder\"\nx0 = -1.2\nx1 = 1.2\nr = 0.06875\n",
+    );
+    let (f, _) = fit::fit_batch(&batch::load(dir.path()).unwrap()).unwrap();
+    let want = -1025.0 * 0.8745 * 0.1375 * 2.4_f64.powi(4) / 64.0;
+    for k in [1, 2] {
+        let got = f.rotational.quadratic[k];
+        assert!(
+            (got - want).abs() < 1e-12 * want.abs(),
+            "{got} against {want}"
+        );
+    }
+    assert!(
+        f.rotational.source.contains("'long'"),
+        "{}",
+        f.rotational.source
+    );
 }
 
 #[test]

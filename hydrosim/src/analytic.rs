@@ -260,7 +260,7 @@ mod tests {
 }
 
 /// Rotational damping `[K_p, M_q, N_r]` (N m s) and `[K_|p|p, M_|q|q, N_|r|r]` (N m s^2) of
-/// the hull by strip theory, and its 6x6 added-mass matrix.
+/// the hull by strip theory.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RotationalDamping {
     /// Linear terms `[K_p, M_q, N_r]`, N m s (negative).
@@ -293,19 +293,6 @@ impl DragModel {
                 quad,
             ],
         }
-    }
-
-    /// Strip-theory added-mass matrix `M_A` (positive definite; `M_A = -[X_udot ...]`) of
-    /// the model's cylinder in the body frame about CO: [`crate::added_mass::strip_theory`]
-    /// on a flat-ended cylinder of this length and diameter. Cross-flow by strip theory with
-    /// the 2-D circle's added mass `rho pi r^2` per unit length: `-Y_vdot = -Z_wdot = rho pi
-    /// r^2 L`, `-M_qdot = -N_rdot = rho pi r^2 L^3 / 12`. Axial: Lamb's k1 of the prolate
-    /// spheroid with the same length and diameter, `-X_udot = k1 rho pi r^2 L`. Roll: 0. The
-    /// panel method ([`crate::added_mass::compute`]) is the better estimate for a flat-ended
-    /// hull; this one is kept as the named alternative `strip-theory`.
-    pub fn strip_theory_added_mass(&self) -> [[f64; 6]; 6] {
-        let hull = crate::hull::Hull::cylinder("drag-model", self.length, self.diameter);
-        crate::added_mass::strip_theory(&hull, self.density)
     }
 }
 

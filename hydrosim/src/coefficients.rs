@@ -16,7 +16,7 @@ pub mod added_mass;
 mod json;
 pub mod manoeuvring;
 
-use crate::frame::{Direction, ForceComponent, VelocityAxis};
+use crate::frame::{Direction, ForceComponent, LoadKind, VelocityAxis};
 pub use added_mass::{AddedMass, AddedMassConvergence, AddedMassMethod};
 pub use manoeuvring::Manoeuvring;
 use serde::{Deserialize, Serialize};
@@ -149,12 +149,11 @@ pub struct NoiseModel {
 }
 
 impl NoiseModel {
-    /// Standard deviation of component `i` (0..3 forces, N; 3..6 moments, N m) at `tau`.
-    pub fn sigma(&self, i: usize, tau: f64) -> f64 {
-        let floor = if i < 3 {
-            self.floor_force_n
-        } else {
-            self.floor_moment_nm
+    /// Standard deviation of component `c` (N for forces, N m for moments) at `tau`.
+    pub fn sigma(&self, c: ForceComponent, tau: f64) -> f64 {
+        let floor = match c.kind() {
+            LoadKind::Force => self.floor_force_n,
+            LoadKind::Moment => self.floor_moment_nm,
         };
         floor + self.relative * tau.abs()
     }

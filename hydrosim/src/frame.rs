@@ -36,6 +36,33 @@ pub enum ForceComponent {
     N,
 }
 
+/// A force (N) or a moment (N m): what a component's value is, and its unit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum LoadKind {
+    /// X, Y, Z, N.
+    Force,
+    /// K, M, N, N m.
+    Moment,
+}
+
+impl LoadKind {
+    /// Both, forces first.
+    pub const ALL: [LoadKind; 2] = [LoadKind::Force, LoadKind::Moment];
+
+    /// Index 0 (forces) or 1 (moments) into a per-kind pair.
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// `N` or `N m`.
+    pub fn unit(self) -> &'static str {
+        match self {
+            LoadKind::Force => "N",
+            LoadKind::Moment => "N m",
+        }
+    }
+}
+
 impl ForceComponent {
     /// All six, in order X Y Z K M N.
     pub const ALL: [ForceComponent; 6] = [
@@ -65,14 +92,18 @@ impl ForceComponent {
             .and_then(Self::from_index)
     }
 
+    /// Whether it is a force (X, Y, Z; N) or a moment (K, M, N; N m).
+    pub fn kind(self) -> LoadKind {
+        if self.index() < 3 {
+            LoadKind::Force
+        } else {
+            LoadKind::Moment
+        }
+    }
+
     /// `X` .. `N`.
     pub fn name(self) -> &'static str {
         FORCE_NAMES[self.index()]
-    }
-
-    /// Whether it is a force (X, Y, Z) rather than a moment.
-    pub fn is_force(self) -> bool {
-        self.index() < 3
     }
 }
 

@@ -60,40 +60,6 @@ pub fn recognise(name: &str) -> Option<usize> {
     }
 }
 
-/// For each component, the indices of the columns to sum. `columns` are the candidate
-/// names (index and time columns already removed); `overrides` come from `batch.toml`.
-/// Every component must be found.
-pub fn map_columns(
-    columns: &[String],
-    overrides: [Option<&str>; 6],
-    path: &Path,
-) -> Result<[Vec<usize>; 6]> {
-    map_needed(columns, overrides, [true; 6], path)
-}
-
-/// [`map_columns`] for the components marked in `needed` (CFD order fx fy fz mx my mz);
-/// the others are left empty.
-pub fn map_needed(
-    columns: &[String],
-    overrides: [Option<&str>; 6],
-    needed: [bool; 6],
-    path: &Path,
-) -> Result<[Vec<usize>; 6]> {
-    let out = find_columns(columns, overrides, path)?;
-    for comp in 0..6 {
-        if needed[comp] && out[comp].is_empty() {
-            return Err(missing_column(comp, columns, path));
-        }
-    }
-    Ok(std::array::from_fn(|c| {
-        if needed[c] {
-            out[c].clone()
-        } else {
-            Vec::new()
-        }
-    }))
-}
-
 /// The columns of every component that a file has (empty where it has none); an error only
 /// when a component is ambiguous.
 pub fn find_columns(

@@ -312,7 +312,6 @@ impl BatchConfig {
                 c.tolerance
             ));
         }
-        self.fit.zero_terms(path)?;
         let f = &self.fit;
         if !(f.outlier_alpha > 0.0
             && f.outlier_alpha < 1.0

@@ -23,8 +23,8 @@ use std::path::Path;
 fn needed_cfd(cfg: &BatchConfig, frame: &FrameMap) -> [bool; 6] {
     let mut need = [false; 6];
     for c in &cfg.measured {
-        let i = c.index();
-        let (base, axis) = (i / 3 * 3, i % 3);
+        // The CFD force or moment components (same kind) whose axes map to this one.
+        let (base, axis) = (3 * c.kind().index(), c.index() % 3);
         need[base + frame.index[axis]] = true;
     }
     need
@@ -83,7 +83,7 @@ fn judge(
     let mut worst: Option<Worst> = None;
     for (c, s) in stats.iter().enumerate() {
         let Some(s) = s else { continue };
-        let scale = if c < 3 { f_scale } else { m_scale };
+        let scale = [f_scale, m_scale][ForceComponent::ALL[c].kind().index()];
         let (hr, dr, ur) = (
             s.half_range / scale,
             s.drift.abs() / scale,
@@ -273,11 +273,8 @@ fn status_of(
         // a uniform bound whose standard uncertainty is tolerance x scale / sqrt(3).
         for (c, s) in stats.iter_mut().enumerate() {
             if let Some(s) = s {
-                let scale = if c < 3 {
-                    verdict.f_scale
-                } else {
-                    verdict.m_scale
-                };
+                let scale =
+                    [verdict.f_scale, verdict.m_scale][ForceComponent::ALL[c].kind().index()];
                 s.uncertainty = s.uncertainty.max(conv.tolerance * scale / 3f64.sqrt());
             }
         }
@@ -320,7 +317,7 @@ pub(super) fn extract(
     let body = to_body(raw, u_raw, r_c, frame, cfg, &path)?;
     let precision = to_body(raw, p_raw, r_c, frame, cfg, &path)?.1;
     let mut v_cfd = [0.0; 3];
-    v_cfd[case.axis] = case.direction as f64 * case.speed_mps;
+    v_cfd[case.axis.index()] = case.direction.sign() * case.speed_mps;
     let v_b = frame.to_body(CfdVec(v_cfd));
     let mut velocity = match cfg.velocity {
         VelocityMeaning::Inflow => v_b.map(|v| if v == 0.0 { 0.0 } else { -v }),
@@ -336,8 +333,8 @@ pub(super) fn extract(
                 format!(
                     "a combined-motion run ({}) needs its axis and direction to be the forward motion (body u > 0), found body velocity {velocity:?} from axis {}{}",
                     case.motion.describe(),
-                    ["x", "y", "z"][case.axis],
-                    if case.direction > 0 { "+" } else { "-" }
+                    case.axis,
+                    case.direction.symbol()
                 ),
             ));
         }

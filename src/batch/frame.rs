@@ -18,9 +18,28 @@ pub enum CfdAxis {
 }
 
 impl CfdAxis {
+    /// The three, in order.
+    pub const ALL: [CfdAxis; 3] = [CfdAxis::X, CfdAxis::Y, CfdAxis::Z];
+
     /// Index 0, 1, 2.
     pub fn index(self) -> usize {
         self as usize
+    }
+
+    /// The axis named `x`, `y` or `z`.
+    pub fn from_name(s: &str) -> Option<Self> {
+        axis_index(s).map(|i| Self::ALL[i])
+    }
+
+    /// `x`, `y` or `z`.
+    pub fn name(self) -> &'static str {
+        ["x", "y", "z"][self.index()]
+    }
+}
+
+impl std::fmt::Display for CfdAxis {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
     }
 }
 

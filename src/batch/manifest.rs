@@ -17,6 +17,8 @@
 
 use super::files::DirIndex;
 use crate::error::{Error, Result};
+use super::frame::CfdAxis;
+use hydrosim::frame::Direction;
 use std::collections::HashMap;
 use std::path::{Component, Path, PathBuf};
 
@@ -25,17 +27,17 @@ use std::path::{Component, Path, PathBuf};
 pub struct CaseKey {
     /// Rudder angle in micro-degrees (exact comparison of decimal inputs).
     pub rudder_udeg: i64,
-    /// CFD axis index 0, 1, 2 (x, y, z).
-    pub axis: usize,
-    /// +1 or -1.
-    pub direction: i8,
+    /// The CFD axis of the inflow.
+    pub axis: CfdAxis,
+    /// The inflow's sense along it.
+    pub direction: Direction,
     /// Speed in micrometres per second.
     pub speed_ums: i64,
 }
 
 impl CaseKey {
     /// Build the key of a case from its values.
-    pub fn new(rudder_deg: f64, axis: usize, direction: i8, speed_mps: f64) -> Self {
+    pub fn new(rudder_deg: f64, axis: CfdAxis, direction: Direction, speed_mps: f64) -> Self {
         CaseKey {
             rudder_udeg: (rudder_deg * 1e6).round() as i64,
             axis,
@@ -49,8 +51,8 @@ impl CaseKey {
         format!(
             "rudder {} deg, inflow {}{} at {} m/s",
             self.rudder_udeg as f64 / 1e6,
-            ["x", "y", "z"][self.axis],
-            if self.direction > 0 { "+" } else { "-" },
+            self.axis,
+            self.direction.symbol(),
             self.speed_ums as f64 / 1e6
         )
     }
@@ -119,10 +121,10 @@ pub struct Case {
     pub files: Vec<PathBuf>,
     /// Rudder angle, degrees.
     pub rudder_deg: f64,
-    /// CFD axis index 0, 1, 2.
-    pub axis: usize,
-    /// +1 or -1.
-    pub direction: i8,
+    /// The CFD axis of the inflow.
+    pub axis: CfdAxis,
+    /// The inflow's sense along it.
+    pub direction: Direction,
     /// Speed, m/s (positive; the resultant speed of a combined-motion run).
     pub speed_mps: f64,
     /// Drift, angle of attack and rotation (all 0 for a single-axis run).
@@ -321,8 +323,8 @@ fn header_columns(
 struct RowFields {
     file: String,
     rudder_deg: f64,
-    axis: usize,
-    direction: i8,
+    axis: CfdAxis,
+    direction: Direction,
     speed_mps: f64,
 }
 
@@ -357,7 +359,7 @@ fn row_fields(
     }
     let rudder_deg = crate::error::parse_f64(get(1)?, path, line)?;
     let axis_s = get(2)?;
-    let axis = super::frame::parse_axis(axis_s).ok_or_else(|| {
+    let axis = CfdAxis::from_name(axis_s.trim()).ok_or_else(|| {
         Error::invalid(
             path,
             Some(line),
@@ -365,8 +367,8 @@ fn row_fields(
         )
     })?;
     let direction = match get(3)? {
-        "+" => 1,
-        "-" => -1,
+        "+" => Direction::Positive,
+        "-" => Direction::Negative,
         d => {
             return Err(Error::invalid(
                 path,

@@ -20,7 +20,7 @@ pub mod table;
 use crate::error::{Error, Result};
 use config::BatchConfig;
 use files::DirIndex;
-use hydrosim::frame::{Direction, ForceComponent};
+use hydrosim::frame::ForceComponent;
 use hydrosim::hull::Hull;
 use manifest::{Case, CaseKey};
 use sample::hash_file;
@@ -145,8 +145,7 @@ pub fn check_grid(cases: &[Case], cfg: &BatchConfig) -> GridReport {
         for a in &g.axes {
             for d in &g.directions {
                 for &s in &g.speeds_mps {
-                    let sign = if *d == Direction::Negative { -1 } else { 1 };
-                    expected.insert(CaseKey::new(r, a.index(), sign, s));
+                    expected.insert(CaseKey::new(r, *a, *d, s));
                 }
             }
         }

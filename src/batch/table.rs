@@ -23,10 +23,8 @@ pub fn samples_frame(samples: &[Sample]) -> PolarsResult<DataFrame> {
     let mut cols: Vec<Column> = vec![
         text(s, "file", |x| x.case.file.clone()),
         real(s, "rudder_deg", |x| x.case.rudder_deg),
-        text(s, "axis", |x| ["x", "y", "z"][x.case.axis].into()),
-        text(s, "direction", |x| {
-            if x.case.direction > 0 { "+" } else { "-" }.into()
-        }),
+        text(s, "axis", |x| x.case.axis.name().into()),
+        text(s, "direction", |x| x.case.direction.symbol().into()),
         real(s, "speed_mps", |x| x.case.speed_mps),
     ];
     for (i, n) in ["u", "v", "w"].iter().enumerate() {

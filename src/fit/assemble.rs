@@ -13,12 +13,17 @@ use hydrosim::coefficients::{
 };
 use hydrosim::frame::ForceComponent;
 
-/// Rotational damping of the report's hull (analytic, strip theory) and the added mass of
-/// the batch's hull by the method of `[added_mass]`, for the file.
+/// Rotational damping of the batch's hull (analytic, strip theory on the cylinder of its
+/// length and largest diameter) and the added mass of the batch's hull by the method of
+/// `[added_mass]`, for the file.
 fn analytic_parts(batch: &Batch) -> Result<(Rotational, AddedMass)> {
     let density = batch.config.density_kg_m3;
+    let (aft, fore) = batch.hull.extent();
+    let (length, diameter) = (fore - aft, 2.0 * batch.hull.max_radius());
     let m = DragModel {
         density,
+        length,
+        diameter,
         ..DragModel::default()
     };
     let r = m.rotational_damping();
@@ -31,11 +36,19 @@ fn analytic_parts(batch: &Batch) -> Result<(Rotational, AddedMass)> {
                 format!("[added_mass]: {e}"),
             )
         })?;
+    let hull = if batch.hull == hydrosim::hull::Hull::default() {
+        "the report's cylinder".to_string()
+    } else {
+        format!(
+            "the cylinder of hull '{}'s length and largest diameter",
+            batch.hull.name
+        )
+    };
     Ok((
         Rotational {
             linear: r.linear,
             quadratic: r.quadratic,
-            source: "analytic: strip theory on the report's cylinder (1.2 m x 0.1375 m, cross-flow Cd 0.8745); roll from skin friction Cf 0.004; see hydrosim::analytic".into(),
+            source: format!("analytic: strip theory on {hull} ({length} m x {diameter} m, cross-flow Cd {}); roll from skin friction Cf 0.004; see hydrosim::analytic", m.cd_cross),
         },
         added_mass,
     ))

@@ -2,7 +2,7 @@
 //! direction), every series fitted, the noise model alternated with the weighted fits, and
 //! sets without data in one direction borrowed from the other.
 
-use super::config::{FitConfig, Weighting};
+use super::config::{FitConfig, Weighting, ZeroTerm};
 use super::noise::{alternate, KnownNoise, Residual};
 use super::series::{fit_series_weighted, Term};
 use crate::batch::{Batch, Sample, Status};
@@ -70,7 +70,7 @@ struct Pass {
     /// Sets borrowed from the opposite direction.
     borrowed: Vec<String>,
     /// Every kept point's (component index, residual), for the noise model.
-    residuals: Vec<(usize, Residual)>,
+    residuals: Vec<(ForceComponent, Residual)>,
 }
 
 /// Whether the fits leave a run out for its convergence status (`[convergence]`
@@ -132,14 +132,14 @@ pub fn group(batch: &Batch, excluded: &mut Vec<String>) -> Result<Groups> {
 /// measured.
 struct Plan<'a> {
     cfg: &'a FitConfig,
-    zero: &'a [(ForceComponent, VelocityAxis)],
+    zero: &'a [ZeroTerm],
     measured: [bool; 6],
 }
 
 /// How a component of a set is fitted.
 fn term_of(i: usize, axis: VelocityAxis, plan: &Plan) -> Term {
     let c = ForceComponent::from_index(i).expect("component index");
-    if plan.zero.contains(&(c, axis)) || !plan.measured[i] {
+    if plan.zero.iter().any(|z| (z.component, z.axis) == (c, axis)) || !plan.measured[i] {
         Term::FixedZero
     } else if i == axis.index() {
         Term::Diagonal
@@ -160,16 +160,17 @@ fn fit_set(
     pts: &[SetPoint],
     plan: &Plan,
     weighting: Option<(&NoiseModel, &[f64; 6], usize)>,
-    residuals: &mut Vec<(usize, Residual)>,
+    residuals: &mut Vec<(ForceComponent, Residual)>,
 ) -> FittedSet {
     let nu: Vec<f64> = pts.iter().map(|p| p.nu).collect();
     let mut lin = [0.0; 6];
     let mut quad = [0.0; 6];
     let mut stats: Vec<TermStats> = Vec::new();
-    for i in 0..6 {
+    for c in ForceComponent::ALL {
+        let i = c.index();
         let y: Vec<f64> = pts.iter().map(|p| p.tau[i]).collect();
         let u: Vec<f64> = pts.iter().map(|p| p.uncertainty[i]).collect();
-        let sigma = |t: f64| weighting.map_or(1.0, |(m, floor, _)| m.sigma(i, t).max(floor[i]));
+        let sigma = |t: f64| weighting.map_or(1.0, |(m, floor, _)| m.sigma(c, t).max(floor[i]));
         let known = weighting.map(|(m, _, family)| KnownNoise {
             sigma: &sigma,
             uncertainty: &u,
@@ -181,7 +182,7 @@ fn fit_set(
         lin[i] = f.beta[0];
         quad[i] = f.beta[1];
         if !trivial(pts, i) {
-            residuals.extend(f.residuals.iter().map(|r| (i, *r)));
+            residuals.extend(f.residuals.iter().map(|r| (c, *r)));
         }
         stats.push(f.stats);
     }
@@ -217,13 +218,15 @@ fn fit_sets(groups: &Groups, plan: &Plan, noise: Option<&NoiseModel>) -> Pass {
     let mut scale = [0.0f64; 2];
     for pts in groups.values() {
         for p in pts {
-            for (i, t) in p.tau.iter().enumerate() {
-                scale[i / 3] = scale[i / 3].max(t.abs());
+            for c in ForceComponent::ALL {
+                let k = c.kind().index();
+                scale[k] = scale[k].max(p.tau[c.index()].abs());
             }
         }
     }
     let family = 6 * groups.values().map(Vec::len).sum::<usize>();
-    let floor: [f64; 6] = std::array::from_fn(|i| (1e-9 * scale[i / 3]).max(f64::MIN_POSITIVE));
+    let floor: [f64; 6] =
+        ForceComponent::ALL.map(|c| (1e-9 * scale[c.kind().index()]).max(f64::MIN_POSITIVE));
     let weighting = noise.map(|m| (m, &floor, family));
     let mut sets = Vec::new();
     for &r in &rudders {
@@ -279,9 +282,9 @@ fn floor_bounds(groups: &Groups) -> [f64; 2] {
     let mut p: [Vec<f64>; 2] = Default::default();
     for pts in groups.values() {
         for pt in pts {
-            for i in 0..6 {
-                if pt.tau[i] != 0.0 {
-                    p[i / 3].push(pt.precision[i]);
+            for c in ForceComponent::ALL {
+                if pt.tau[c.index()] != 0.0 {
+                    p[c.kind().index()].push(pt.precision[c.index()]);
                 }
             }
         }
@@ -308,12 +311,11 @@ pub struct BatchFit {
 /// Fit every set of a batch.
 pub fn fit_groups(batch: &Batch) -> Result<BatchFit> {
     let cfg = &batch.config.fit;
-    let zero = cfg.zero_terms(&batch.dir.join("batch.toml"))?;
     let mut summary = FitSummary::default();
     let groups = group(batch, &mut summary.excluded)?;
     let plan = Plan {
         cfg,
-        zero: &zero,
+        zero: &cfg.zero,
         measured: std::array::from_fn(|i| batch.is_measured(ForceComponent::ALL[i])),
     };
     let mut pass = fit_sets(&groups, &plan, None);

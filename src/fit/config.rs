@@ -1,9 +1,7 @@
 //! `[fit]` of `batch.toml`: the settings of the coefficient fits, owned by the fit.
 
-use crate::error::{Error, Result};
 use hydrosim::frame::{ForceComponent, VelocityAxis};
 use serde::{Deserialize, Serialize};
-use std::path::Path;
 
 /// `[fit]`: outlier rejection and constraints of the coefficient fits.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -26,8 +24,9 @@ pub struct FitConfig {
     pub min_points: usize,
     /// Require diagonal terms to be dissipative, L <= 0 and Q <= 0 (default true).
     pub dissipative: bool,
-    /// Terms forced to zero, as `"component:axis"`, e.g. `"K:u"` (roll moment from surge).
-    pub zero: Vec<String>,
+    /// Terms forced to zero, written `"component:axis"`, e.g. `"K:u"` (roll moment from
+    /// surge), and parsed when `batch.toml` is read.
+    pub zero: Vec<ZeroTerm>,
     /// How the points of a series are weighted (default `pooled`).
     pub weighting: Weighting,
     /// A weighted series whose chi-square is this improbable under the noise model and its
@@ -88,24 +87,35 @@ impl Default for FitConfig {
     }
 }
 
-impl FitConfig {
-    /// The terms forced to zero, as (force component, velocity axis).
-    pub fn zero_terms(&self, path: &Path) -> Result<Vec<(ForceComponent, VelocityAxis)>> {
-        self.zero
-            .iter()
-            .map(|t| {
-                let (c, a) = t.split_once(':').unwrap_or((t, ""));
-                let ci = ForceComponent::from_name(c.trim());
-                let ai = VelocityAxis::ALL.into_iter().find(|x| x.name() == a.trim());
-                match (ci, ai) {
-                    (Some(c), Some(a)) => Ok((c, a)),
-                    _ => Err(Error::invalid(
-                        path,
-                        None,
-                        format!("fit.zero: expected \"COMPONENT:AXIS\" such as \"K:u\" (X Y Z K M N : u v w), found '{t}'"),
-                    )),
-                }
-            })
-            .collect()
+/// A term a batch forces to zero: component `component` of every set of velocity axis
+/// `axis`; written `"K:u"` in `batch.toml`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(try_from = "String", into = "String")]
+pub struct ZeroTerm {
+    /// The force or moment component.
+    pub component: ForceComponent,
+    /// The velocity axis of the sets.
+    pub axis: VelocityAxis,
+}
+
+impl TryFrom<String> for ZeroTerm {
+    type Error = String;
+
+    fn try_from(t: String) -> std::result::Result<Self, String> {
+        let (c, a) = t.split_once(':').unwrap_or((&t, ""));
+        let component = ForceComponent::from_name(c.trim());
+        let axis = VelocityAxis::ALL.into_iter().find(|x| x.name() == a.trim());
+        match (component, axis) {
+            (Some(component), Some(axis)) => Ok(ZeroTerm { component, axis }),
+            _ => Err(format!(
+                "fit.zero: expected \"COMPONENT:AXIS\" such as \"K:u\" (X Y Z K M N : u v w), found '{t}'"
+            )),
+        }
+    }
+}
+
+impl From<ZeroTerm> for String {
+    fn from(z: ZeroTerm) -> String {
+        format!("{}:{}", z.component.name(), z.axis.name())
     }
 }

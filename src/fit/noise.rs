@@ -3,6 +3,7 @@
 //! all the batch's fits and alternated with the weighted fits.
 
 use hydrosim::coefficients::NoiseModel;
+use hydrosim::frame::{ForceComponent, LoadKind};
 
 /// A point of a final fit, for the noise model: fitted value, residual and leverage.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -49,9 +50,9 @@ impl KnownNoise<'_> {
 /// residuals; four rounds settle it to about 1e-6. Returns the model of the last refit, or
 /// `None` when the first estimate cannot be made.
 pub fn alternate(
-    first: Vec<(usize, Residual)>,
+    first: Vec<(ForceComponent, Residual)>,
     floor_min: [f64; 2],
-    mut refit: impl FnMut(&NoiseModel) -> Vec<(usize, Residual)>,
+    mut refit: impl FnMut(&NoiseModel) -> Vec<(ForceComponent, Residual)>,
 ) -> Option<NoiseModel> {
     let mut residuals = first;
     let mut used = None;
@@ -74,14 +75,17 @@ pub fn alternate(
 /// The floors are at least `floor_min` (forces N, moments N m: the data's own print
 /// precision), so that the model cannot collapse onto exact values.
 /// `None` with fewer than 20 residual degrees of freedom.
-pub fn estimate_noise(residuals: &[(usize, Residual)], floor_min: [f64; 2]) -> Option<NoiseModel> {
+pub fn estimate_noise(
+    residuals: &[(ForceComponent, Residual)],
+    floor_min: [f64; 2],
+) -> Option<NoiseModel> {
     // (is force, |fitted|, |r| / sqrt(1 - h), run variance)
     let rows: Vec<(bool, f64, f64, f64)> = residuals
         .iter()
         .filter(|(_, r)| r.leverage < 1.0 - 1e-9 && r.resid.is_finite() && r.fitted.is_finite())
         .map(|(i, r)| {
             (
-                *i < 3,
+                i.kind() == LoadKind::Force,
                 r.fitted.abs(),
                 r.resid.abs() / (1.0 - r.leverage).sqrt(),
                 r.run_variance,
@@ -243,7 +247,7 @@ mod tests {
         // The series, and one pass of fits of them all with a noise model (or none).
         let mut series = Vec::new();
         for s in 0..3000 {
-            let i = s % 6;
+            let i = ForceComponent::ALL[s % 6];
             // Diagonal-like, small cross and zero series, forces and moments.
             let (l, q) = match s % 3 {
                 0 => (-4.0, -70.0),
@@ -263,7 +267,7 @@ mod tests {
             outlier_alpha: 1e-12,
             ..FitConfig::default()
         };
-        let pass = |m: Option<&NoiseModel>| -> Vec<(usize, Residual)> {
+        let pass = |m: Option<&NoiseModel>| -> Vec<(ForceComponent, Residual)> {
             let mut res = Vec::new();
             for (i, y) in &series {
                 let i = *i;
@@ -299,10 +303,10 @@ mod tests {
         let m = alternate(pass(None), [0.0; 2], |m| pass(Some(m))).unwrap();
         close(&m, 0.03);
         // Too few residuals: no model.
-        let few: Vec<(usize, Residual)> = (0..10)
+        let few: Vec<(ForceComponent, Residual)> = (0..10)
             .map(|k| {
                 (
-                    0,
+                    ForceComponent::X,
                     Residual {
                         fitted: 1.0,
                         resid: 0.01 * k as f64,
@@ -359,12 +363,16 @@ mod tests {
     #[test]
     fn a_gross_residual_does_not_inflate_the_noise_model() {
         let mut g = Normal(7);
-        let mut res: Vec<(usize, Residual)> = (0..8000)
+        let mut res: Vec<(ForceComponent, Residual)> = (0..8000)
             .map(|k| {
                 let fitted = ((k / 2) % 50) as f64 * 0.1;
                 let sigma = if k % 2 == 0 { 1e-3 } else { 5e-4 } + 1e-3 * fitted;
                 (
-                    if k % 2 == 0 { 0 } else { 3 },
+                    if k % 2 == 0 {
+                        ForceComponent::X
+                    } else {
+                        ForceComponent::K
+                    },
                     Residual {
                         fitted,
                         resid: sigma * g.next() * 0.6f64.sqrt(),

@@ -122,7 +122,7 @@ fn residual_panel(
         .map(|m| {
             curve(set, i, nmin, nmax)
                 .into_iter()
-                .map(|(x, f)| (x, 2.0 * m.sigma(i, f)))
+                .map(|(x, f)| (x, 2.0 * m.sigma(hydrosim::frame::ForceComponent::ALL[i], f)))
                 .collect()
         })
         .unwrap_or_default();

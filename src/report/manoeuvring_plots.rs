@@ -53,7 +53,7 @@ fn panel(
     let (xlo, xhi) = bounds(pts.iter().map(|q| q.0).chain([0.0]));
     let line = [(xlo, d.values[k] * xlo), (xhi, d.values[k] * xhi)];
     let (ylo, yhi) = bounds(pts.iter().map(|q| q.1).chain(line.iter().map(|q| q.1)));
-    let unit = if d.component.index() < 3 { "N" } else { "N m" };
+    let unit = d.component.kind().unit();
     let cap = format!(
         "{} on {}: {:.4} +- {:.4} {}",
         d.component.name(),

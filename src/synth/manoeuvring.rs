@@ -85,33 +85,43 @@ pub fn plan() -> Vec<CombinedRun> {
         speed_mps,
         motion,
     };
+    // One motion of each plane at each signed value: drift and attack, yaw and pitch rate.
+    let motions = |value: f64, angles: bool| {
+        let (h, v) = if angles {
+            (
+                Motion {
+                    drift_deg: value,
+                    ..Motion::default()
+                },
+                Motion {
+                    attack_deg: value,
+                    ..Motion::default()
+                },
+            )
+        } else {
+            (
+                Motion {
+                    yaw_rate_rad_s: value,
+                    ..Motion::default()
+                },
+                Motion {
+                    pitch_rate_rad_s: value,
+                    ..Motion::default()
+                },
+            )
+        };
+        [h, v]
+    };
     for speed in [0.6, 1.2] {
-        for a in [3.0, 6.0, 9.0, 12.0] {
+        let values = [3.0, 6.0, 9.0, 12.0].map(|a| (a, true));
+        for (x, angles) in values
+            .into_iter()
+            .chain([0.1, 0.2, 0.3].map(|r| (r, false)))
+        {
             for s in [1.0, -1.0] {
-                let drift = Motion {
-                    drift_deg: s * a,
-                    ..Motion::default()
-                };
-                let attack = Motion {
-                    attack_deg: s * a,
-                    ..Motion::default()
-                };
-                out.push(run(0.0, speed, drift));
-                out.push(run(0.0, speed, attack));
-            }
-        }
-        for rate in [0.1, 0.2, 0.3] {
-            for s in [1.0, -1.0] {
-                let yaw = Motion {
-                    yaw_rate_rad_s: s * rate,
-                    ..Motion::default()
-                };
-                let pitch = Motion {
-                    pitch_rate_rad_s: s * rate,
-                    ..Motion::default()
-                };
-                out.push(run(0.0, speed, yaw));
-                out.push(run(0.0, speed, pitch));
+                for m in motions(s * x, angles) {
+                    out.push(run(0.0, speed, m));
+                }
             }
         }
     }

@@ -11,8 +11,9 @@
 //! - vertical plane (angle of attack, pitch rate): `Z, M = a_uw u w + a_uq u q [+ a_ww w|w| +
 //!   a_qq q|q|]`, `X = X_ww w^2 + X_qq q^2`.
 //!
-//! The bracketed terms are kept only where the data carry them (a likelihood-ratio test at
-//! the fit's `noise_alpha`). The rudder's force at zero drift, `u^2 delta` and `delta^2`, is in
+//! The bracketed terms are tested (a likelihood-ratio test, its p-value in `tested`) and
+//! fitted as `[fit] manoeuvring_quadratic` says: by default never (`report`), when
+//! significant at `noise_alpha` over the batch's tests (`select`), or always (`always`). The rudder's force at zero drift, `u^2 delta` and `delta^2`, is in
 //! the rudder angle's own single-axis sets, so it is not repeated here; the derivatives are
 //! pooled over the rudder angles of the runs (to first order the rudder's lift at drift does
 //! not depend on its angle).
@@ -100,7 +101,7 @@ impl Plane {
         }
     }
 
-    /// The terms tested for component `c` and kept only where the data carry them.
+    /// The terms tested for component `c`, fitted as `[fit] manoeuvring_quadratic` says.
     pub fn optional_terms(self, c: ForceComponent) -> &'static [Regressor] {
         use Regressor as R;
         match (self, c) {

@@ -89,7 +89,8 @@ impl Series<'_> {
                 .zip(at)
                 .map(|(&k, &a)| {
                     let r = &self.points[k].record;
-                    noise.sigma(i, r.single_axis[i] + a).powi(2) + r.uncertainty[i].powi(2)
+                    noise.sigma(self.component, r.single_axis[i] + a).powi(2)
+                        + r.uncertainty[i].powi(2)
                 })
                 .collect();
             self.covariance(subset, &d, true)
@@ -147,7 +148,8 @@ impl loo::Series for Tested<'_> {
     fn own_variance(&self, k: usize, total: f64) -> f64 {
         let i = self.series.i();
         self.ctx.noise.map_or(0.0, |m| {
-            m.sigma(i, total).powi(2) + self.series.points[k].record.uncertainty[i].powi(2)
+            m.sigma(self.series.component, total).powi(2)
+                + self.series.points[k].record.uncertainty[i].powi(2)
         })
     }
 }
