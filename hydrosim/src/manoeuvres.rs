@@ -75,40 +75,50 @@ impl Manoeuvre {
     /// kept; events replaced): approach for `approach_s`, then the manoeuvre for `run_s`.
     pub fn scenario(&self, base: &Scenario, approach_s: f64, run_s: f64) -> Scenario {
         let heading0 = base.initial.euler_deg[2];
-        let ev = |t_s: f64, action: Action, value: f64| Event {
-            t_s,
-            action,
-            value: Some(value),
-            switch_deg: None,
-        };
+        let ev = |t_s: f64, action: Action| Event { t_s, action };
         let thrust = base
             .events
             .iter()
-            .find(|e| e.action == Action::Thrust)
-            .and_then(|e| e.value)
+            .find_map(|e| match e.action {
+                Action::Thrust { thrust_n } => Some(thrust_n),
+                _ => None,
+            })
+            .flatten()
             .unwrap_or(base.initial.thrust_n);
+        let rudder = |deg: f64| Action::Rudder {
+            angle_rad: deg.to_radians(),
+        };
+        let heading = |deg: f64| Action::Heading {
+            heading_rad: deg.to_radians(),
+        };
         let mut events = vec![
-            ev(0.0, Action::Thrust, thrust),
-            ev(0.0, Action::Heading, heading0),
+            ev(
+                0.0,
+                Action::Thrust {
+                    thrust_n: Some(thrust),
+                },
+            ),
+            ev(0.0, heading(heading0)),
         ];
         let t_e = approach_s;
         match *self {
-            Manoeuvre::TurningCircle { rudder_deg } => {
-                events.push(ev(t_e, Action::Rudder, rudder_deg));
-            }
+            Manoeuvre::TurningCircle { rudder_deg } => events.push(ev(t_e, rudder(rudder_deg))),
             Manoeuvre::ZigZag {
                 rudder_deg,
                 switch_deg,
-            } => events.push(Event {
-                switch_deg: Some(switch_deg),
-                ..ev(t_e, Action::Zigzag, rudder_deg)
-            }),
+            } => events.push(ev(
+                t_e,
+                Action::Zigzag {
+                    rudder_rad: rudder_deg.to_radians(),
+                    switch_rad: switch_deg.to_radians(),
+                },
+            )),
             Manoeuvre::PullOut { rudder_deg, turn_s } => {
-                events.push(ev(t_e, Action::Rudder, rudder_deg));
-                events.push(ev(t_e + turn_s, Action::Rudder, 0.0));
+                events.push(ev(t_e, rudder(rudder_deg)));
+                events.push(ev(t_e + turn_s, rudder(0.0)));
             }
             Manoeuvre::HeadingChange { change_deg } => {
-                events.push(ev(t_e, Action::Heading, heading0 + change_deg));
+                events.push(ev(t_e, heading(heading0 + change_deg)));
             }
         }
         Scenario {

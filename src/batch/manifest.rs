@@ -16,8 +16,8 @@
 //! leave them out.
 
 use super::files::DirIndex;
-use crate::error::{Error, Result};
 use super::frame::CfdAxis;
+use crate::error::{Error, Result};
 use hydrosim::frame::Direction;
 use std::collections::HashMap;
 use std::path::{Component, Path, PathBuf};

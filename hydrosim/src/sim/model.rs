@@ -142,7 +142,10 @@ impl Model {
         model.autopilot.heading = model.design_heading(&s.autopilot, &y0);
         // Only a scenario that steers by heading needs a rudder that turns the robot.
         if let Err(why) = &model.autopilot.heading {
-            if s.events.iter().any(|e| e.action == Action::Heading) {
+            if s.events
+                .iter()
+                .any(|e| matches!(e.action, Action::Heading { .. }))
+            {
                 return Err(SimError::Coefficients(format!("heading autopilot: {why}")));
             }
         }

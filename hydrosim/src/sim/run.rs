@@ -70,11 +70,14 @@ impl Actuators {
     fn apply(&mut self, e: &Event, t: f64, y: &State, r: &Robot) {
         let (cmd, stops) = (&mut self.cmd, &mut self.stops);
         // A manual command hands its actuator back from its autopilot.
-        if matches!(e.action, Action::Rudder | Action::Heading | Action::Zigzag) {
+        if matches!(
+            e.action,
+            Action::Rudder { .. } | Action::Heading { .. } | Action::Zigzag { .. }
+        ) {
             self.zigzag = None;
         }
         match e.action {
-            Action::Rudder | Action::Zigzag => cmd.heading_rad = None,
+            Action::Rudder { .. } | Action::Zigzag { .. } => cmd.heading_rad = None,
             Action::WaterIn | Action::WaterOut => cmd.depth_m = None,
             Action::ActuatorIn | Action::ActuatorOut => cmd.pitch_rad = None,
             Action::Hold => {
@@ -106,37 +109,35 @@ impl Actuators {
                 stops.pump = None;
                 stops.battery = None;
             }
-            Action::Rudder => {
-                let to = e.value.unwrap_or(0.0).to_radians();
+            Action::Rudder { angle_rad: to } => {
                 let (rate, st) = schedule(t, y.rudder_rad, to, r.rudder_rate_deg_s.to_radians());
                 cmd.rudder_rad_s = rate;
                 stops.rudder = st;
             }
-            Action::Thrust => cmd.thrust_n = e.value.unwrap_or(r.thrust_n),
+            Action::Thrust { thrust_n } => cmd.thrust_n = thrust_n.unwrap_or(r.thrust_n),
             // The autopilots drive their actuator's rate; no scheduled end.
-            Action::Heading => {
-                cmd.heading_rad = e.value.map(f64::to_radians);
+            Action::Heading { heading_rad } => {
+                cmd.heading_rad = Some(heading_rad);
                 cmd.rudder_rad_s = 0.0;
                 stops.rudder = None;
             }
-            Action::Depth => {
-                cmd.depth_m = e.value;
+            Action::Depth { depth_m } => {
+                cmd.depth_m = Some(depth_m);
                 cmd.pump_kg_s = 0.0;
                 stops.pump = None;
             }
-            Action::Pitch => {
-                cmd.pitch_rad = e.value.map(f64::to_radians);
+            Action::Pitch { pitch_rad } => {
+                cmd.pitch_rad = Some(pitch_rad);
                 cmd.battery_m_s = 0.0;
                 stops.battery = None;
             }
-            Action::Zigzag => {
-                let rudder = e.value.unwrap_or(0.0).to_radians();
+            Action::Zigzag {
+                rudder_rad,
+                switch_rad,
+            } => {
                 let z = Zigzag {
-                    rudder,
-                    switch: e
-                        .switch_deg
-                        .unwrap_or(rudder.to_degrees().abs())
-                        .to_radians(),
+                    rudder: rudder_rad,
+                    switch: switch_rad,
                     start_heading: dynamics::euler(&dynamics::rotation(&y.attitude))[2],
                 };
                 self.steer(t, y, r, z);

@@ -147,8 +147,13 @@ fn the_heading_autopilot_turns_90_degrees_at_1_m_s_and_settles() {
             ..Default::default()
         },
         events: vec![
-            event(0.0, Action::Heading, 0.0),
-            event(20.0, Action::Heading, 90.0),
+            event(0.0, Action::Heading { heading_rad: 0.0 }),
+            event(
+                20.0,
+                Action::Heading {
+                    heading_rad: 90f64.to_radians(),
+                },
+            ),
         ],
         ..Scenario::default()
     };
@@ -198,7 +203,12 @@ fn a_robot_without_a_rudder_still_holds_depth_and_cannot_steer_by_heading() {
     depth_and_pitch_hold(robot.clone());
     let s = Scenario {
         robot,
-        events: vec![event(0.0, hydrosim::scenario::Action::Heading, 10.0)],
+        events: vec![event(
+            0.0,
+            hydrosim::scenario::Action::Heading {
+                heading_rad: 10f64.to_radians(),
+            },
+        )],
         ..Scenario::default()
     };
     let e = Model::new(&s, Some(coefficients()))
@@ -221,8 +231,8 @@ fn depth_and_pitch_hold(robot: hydrosim::robot::Robot) {
             ..Default::default()
         },
         events: vec![
-            event(0.0, Action::Depth, 1.0),
-            event(0.0, Action::Pitch, 0.0),
+            event(0.0, Action::Depth { depth_m: 1.0 }),
+            event(0.0, Action::Pitch { pitch_rad: 0.0 }),
         ],
         ..Scenario::default()
     };
@@ -250,12 +260,7 @@ fn depth_and_pitch_hold(robot: hydrosim::robot::Robot) {
     assert!((water - margin).abs() < 0.02, "{water} vs {margin}");
 }
 
-/// An event with a value.
-fn event(t_s: f64, action: hydrosim::scenario::Action, value: f64) -> hydrosim::scenario::Event {
-    hydrosim::scenario::Event {
-        t_s,
-        action,
-        value: Some(value),
-        switch_deg: None,
-    }
+/// An event.
+fn event(t_s: f64, action: hydrosim::scenario::Action) -> hydrosim::scenario::Event {
+    hydrosim::scenario::Event { t_s, action }
 }

@@ -297,3 +297,39 @@ fn scenario_errors_carry_the_line() {
     assert_eq!(e.line, None);
     assert!(e.message.contains("must be positive"), "{e}");
 }
+
+#[test]
+fn an_event_value_that_is_missing_not_finite_or_out_of_range_is_refused_with_its_line() {
+    // Each event is the third table of the file: its `[[event]]` header is on line 3 and the
+    // error points into it.
+    let with =
+        |event: &str| format!("name = \"t\"\nduration_s = 10.0\n[[event]]\nt_s = 1.0\n{event}");
+    for (event, expected) in [
+        ("action = \"thrust\"\nvalue = nan\n", "finite"),
+        ("action = \"thrust\"\nvalue = inf\n", "finite"),
+        ("action = \"heading\"\n", "needs a value in degrees"),
+        ("action = \"depth\"\nvalue = -2.0\n", "depth value >= 0"),
+        ("action = \"pitch\"\nvalue = 95.0\n", "within +-90"),
+        ("action = \"zigzag\"\nvalue = 0.0\n", "not 0"),
+        (
+            "action = \"zigzag\"\nvalue = 10.0\nswitch_deg = 180.0\n",
+            "switch_deg",
+        ),
+    ] {
+        let e = Scenario::from_toml(&with(event)).unwrap_err();
+        assert!(e.line.is_some_and(|l| l >= 3), "{event}: {e}");
+        assert!(e.message.contains(expected), "{event}: {e}");
+    }
+    // A rudder beyond the robot's travel is refused against the robot (no line: it is the
+    // pair of values that disagrees).
+    let e = Scenario::from_toml(&with("action = \"rudder\"\nvalue = 12.0\n")).unwrap_err();
+    assert!(e.message.contains("within +-10"), "{e}");
+    // The values arrive in the code's units: radians, N, m.
+    let s = Scenario::from_toml(&with("action = \"rudder\"\nvalue = -10.0\n")).unwrap();
+    assert_eq!(
+        s.events[0].action,
+        hydrosim::scenario::Action::Rudder {
+            angle_rad: (-10.0f64).to_radians()
+        }
+    );
+}
