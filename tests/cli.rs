@@ -97,6 +97,28 @@ fn synth_reproduces_the_committed_example_batch_byte_for_byte() {
         n += 1;
     }
     assert!(n > 120, "{n} files");
+    // That was a regression (golden-file) check. The independent expectation: the batch is
+    // the report's grid, written out here: rudder 0, -5, -7.5, -10 degrees, inflow along x,
+    // y and z both ways, at 0.3 to 1.5 m/s: 120 runs, each once.
+    let cases = std::fs::read_to_string(example.join("cases.csv")).unwrap();
+    let mut rows: Vec<String> = cases
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').skip(1).collect::<Vec<_>>().join(","))
+        .collect();
+    rows.sort();
+    let mut grid = Vec::new();
+    for r in ["0", "-5", "-7.5", "-10"] {
+        for a in ["x", "y", "z"] {
+            for d in ["+", "-"] {
+                for v in ["0.3", "0.6", "0.9", "1.2", "1.5"] {
+                    grid.push(format!("{r},{a},{d},{v}"));
+                }
+            }
+        }
+    }
+    grid.sort();
+    assert_eq!(rows, grid);
     // --noise-scale multiplies the noise in the ground truth; a bad factor writes nothing.
     let four = dir.path().join("four");
     let o = hydrofit()

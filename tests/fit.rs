@@ -487,13 +487,51 @@ fn the_coefficient_file_round_trips_and_reruns_are_byte_identical() {
     );
     let back = CoefficientFile::read(&p1).unwrap();
     assert_eq!(back, f);
-    // The committed coefficient file is what `hydrofit run` writes.
+    // Regression (golden-file) check, not a correctness check: the committed coefficient
+    // file is what `hydrofit run` writes, so a change of any number shows up here.
     assert!(
         std::fs::read(&p1).unwrap()
             == std::fs::read(root().join("coefficients/example.json")).unwrap(),
         "coefficients/example.json differs from a fresh fit: rerun `hydrofit run`"
     );
     assert!(back.added_mass.matrix[1][1] > 0.0 && back.rotational.quadratic[2] < 0.0);
+    // The independent expectation: the committed file's diagonal drag terms agree with the
+    // documented ground truth the example batch was made from (its ground_truth.json, the
+    // truth model's closed forms), within 4 standard errors each.
+    let truth: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(root().join("cfd_results/example/ground_truth.json")).unwrap(),
+    )
+    .unwrap();
+    let committed = CoefficientFile::read(&root().join("coefficients/example.json")).unwrap();
+    let mut checked = 0;
+    for t in truth["sets"].as_array().unwrap() {
+        let axis = t["axis"].as_str().unwrap();
+        let i = ["u", "v", "w"].iter().position(|a| *a == axis).unwrap();
+        let set = committed.sets.iter().find(|s| {
+            s.set.rudder_deg == t["rudder_deg"].as_f64().unwrap()
+                && s.set.axis.name() == axis
+                && s.set.direction.symbol() == t["direction"].as_str().unwrap()
+                && s.source == hydrosim::coefficients::SetSource::Cfd
+        });
+        let Some(set) = set else { continue };
+        let st = &set.stats[i];
+        for (k, (got, want)) in [
+            (set.set.linear[i], t["linear"][i].as_f64().unwrap()),
+            (set.set.quadratic[i], t["quadratic"][i].as_f64().unwrap()),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let z = (got - want) / st.std_error[k];
+            assert!(
+                z.abs() < 4.0,
+                "{:?} term {k}: {got} against {want}, z = {z:.2}",
+                set.set
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked >= 40, "{checked} terms checked");
 }
 
 #[test]

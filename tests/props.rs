@@ -66,13 +66,54 @@ proptest! {
     }
 
     #[test]
-    fn random_manifests_never_panic(s in "[a-z0-9/.,+\\- \n\"]{0,200}") {
+    fn random_manifests_never_panic(s in "[a-z0-9/.,+\\- \n\";*?#]{0,200}") {
+        // The separators of several files per run (`;`) and the pattern characters (`*`, `?`)
+        // included, over a folder that holds files for them to match.
         let dir = tempfile::tempdir().unwrap();
+        for f in ["a", "b.out", "runs/c.out"] {
+            crate::write(dir.path(), f, VALID[0]);
+        }
         let _ = hydrofit::batch::manifest::parse(
             &format!("file,rudder_deg,axis,direction,speed_mps\n{s}"),
             Path::new("cases.csv"),
             dir.path(),
         );
+    }
+
+    #[test]
+    fn random_batches_load_to_an_error_or_a_batch_never_a_panic(
+        rows in proptest::collection::vec(
+            (
+                "[a-z*?;/.]{0,12}",
+                prop_oneof![Just("0".to_string()), Just("-5".to_string()), "[-0-9.e]{0,6}"],
+                "[xyzq]{0,2}",
+                "[+\\-a]{0,2}",
+                prop_oneof![Just("0.6".to_string()), "[-0-9.e]{0,6}"],
+                prop_oneof![Just(String::new()), Just("4".to_string()), "[-0-9.ena]{0,5}"],
+            ),
+            0..6,
+        ),
+        toml in prop_oneof![
+            Just(String::new()),
+            Just("[grid]\nallow_partial = true\n".to_string()),
+            "[a-z_\\[\\]=\" .0-9\n]{0,60}",
+        ],
+        which in proptest::collection::vec(0usize..3, 0..6),
+    ) {
+        // batch::load end to end: manifest (with drift columns), batch.toml, and run files of
+        // every format, including broken ones.
+        let dir = tempfile::tempdir().unwrap();
+        let mut cases = String::from("file,rudder_deg,axis,direction,speed_mps,drift_deg\n");
+        for (k, (file, rudder, axis, dir_s, speed, drift)) in rows.iter().enumerate() {
+            let name = format!("r{k}.out");
+            let text = VALID[which.get(k).copied().unwrap_or(0)];
+            crate::write(dir.path(), &name, &text[..text.len() * (k + 1) / 6]);
+            let file = if file.is_empty() { name } else { file.clone() };
+            cases.push_str(&format!("{file},{rudder},{axis},{dir_s},{speed},{drift}\n"));
+        }
+        crate::write(dir.path(), "cases.csv", &cases);
+        crate::write(dir.path(), "batch.toml", &toml);
+        let _ = hydrofit::batch::load(dir.path());
     }
 }
 

@@ -194,9 +194,36 @@ fn the_shipped_mesh_is_what_the_tool_writes_and_passes_the_crosscheck() {
         "hydrofit mesh of hull report-cylinder",
     )
     .unwrap();
+    // Regression (golden-file) check: the shipped mesh is what the tool writes.
     assert!(
         std::fs::read(&p).unwrap() == std::fs::read(&shipped).unwrap(),
         "the shipped mesh is not what `hydrofit buoyancy --write-stl` writes: run `hydrofit run`"
+    );
+    // The independent expectation: the shipped file, read here as binary STL by hand (80-byte
+    // header, facet count, 50 bytes a facet), encloses by the divergence theorem the volume
+    // of a 256-sided prism inscribed in the report's cylinder, L (n / 2) r^2 sin(2 pi / n).
+    let bytes = std::fs::read(&shipped).unwrap();
+    let n = u32::from_le_bytes(bytes[80..84].try_into().unwrap()) as usize;
+    assert_eq!(bytes.len(), 84 + 50 * n);
+    let f = |o: usize| f32::from_le_bytes(bytes[o..o + 4].try_into().unwrap()) as f64;
+    let mut volume = 0.0;
+    for k in 0..n {
+        let o = 84 + 50 * k + 12;
+        let v: Vec<[f64; 3]> = (0..3)
+            .map(|j| [f(o + 12 * j), f(o + 12 * j + 4), f(o + 12 * j + 8)])
+            .collect();
+        let c = [
+            v[1][1] * v[2][2] - v[1][2] * v[2][1],
+            v[1][2] * v[2][0] - v[1][0] * v[2][2],
+            v[1][0] * v[2][1] - v[1][1] * v[2][0],
+        ];
+        volume += (v[0][0] * c[0] + v[0][1] * c[1] + v[0][2] * c[2]) / 6.0;
+    }
+    let r: f64 = 0.06875;
+    let prism = 1.2 * 128.0 * r * r * (2.0 * std::f64::consts::PI / 256.0).sin();
+    assert!(
+        (volume - prism).abs() < 1e-6 * prism,
+        "{volume} against {prism}"
     );
     let body = hydrofit::tables::mesh::load(&shipped).unwrap();
     let r = crosscheck::against_mesh(

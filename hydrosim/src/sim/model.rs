@@ -15,7 +15,7 @@ use crate::table::{BuoyancyTable, GridAxis};
 use super::measured;
 use super::types::{initial_state, Commands, Damping, Forces, Restoring, SimError};
 use crate::autopilot::Autopilots;
-use crate::coefficients::manoeuvring::{Plane, Planes};
+use crate::coefficients::manoeuvring::Planes;
 use crate::state::State;
 
 /// The unit vector in the body y-z plane along the lateral part of world-down `d_b` (body z
@@ -345,57 +345,8 @@ impl Model {
     /// `N_uv`; `includes_added_mass_coupling` of the file).
     pub fn added_mass_coriolis(&self, nu: &[f64; 6]) -> [f64; 6] {
         let mut ca = dynamics::coriolis_force(&self.added_mass, nu);
-        let measured = self.measured_planes_at(nu);
-        for (p, plane) in Plane::ALL.into_iter().enumerate() {
-            if !measured.contains(plane) {
-                continue;
-            }
-            for (k, i) in plane.velocity_indices().into_iter().enumerate() {
-                let scale = nu[0] * nu[i];
-                for (c, b) in ca.iter_mut().zip(&self.measured.coupling[p][k]) {
-                    *c -= scale * b;
-                }
-            }
-        }
+        self.measured
+            .remove_from(&mut ca, nu, self.measured_planes_at(nu));
         ca
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use crate::coefficients::manoeuvring::{added_mass_coupling, Plane};
-
-    #[test]
-    pub(super) fn the_coupling_is_bilinear_so_unit_vectors_rebuild_it() {
-        // A full symmetric M_A with off-diagonal terms, at an arbitrary velocity.
-        let m: [[f64; 6]; 6] = std::array::from_fn(|i| {
-            std::array::from_fn(|j| {
-                if i == j {
-                    5.0 + i as f64
-                } else {
-                    0.3 / (1.0 + (i + j) as f64)
-                }
-            })
-        });
-        let nu = [1.3, -0.2, 0.15, 0.05, 0.4, -0.25];
-        for plane in Plane::ALL {
-            let direct = added_mass_coupling(&m, nu, plane);
-            let mut rebuilt = [0.0; 6];
-            for i in plane.velocity_indices() {
-                let mut e = [0.0; 6];
-                e[0] = 1.0;
-                e[i] = 1.0;
-                let b = added_mass_coupling(&m, e, plane);
-                for c in 0..6 {
-                    rebuilt[c] += nu[0] * nu[i] * b[c];
-                }
-            }
-            for c in 0..6 {
-                assert!(
-                    (direct[c] - rebuilt[c]).abs() < 1e-12,
-                    "{plane:?} {c}: {direct:?} {rebuilt:?}"
-                );
-            }
-        }
     }
 }
