@@ -30,6 +30,15 @@ fn needed_cfd(cfg: &BatchConfig, frame: &FrameMap) -> [bool; 6] {
     need
 }
 
+/// What a run's values are: a solver history, or a force report's few prints.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Values {
+    /// An iteration or time-step history (report files, XY files).
+    History,
+    /// The prints of a force report or transcript.
+    Prints,
+}
+
 /// The convergence verdict of a run from its window statistics.
 struct Verdict {
     status: Status,
@@ -51,7 +60,7 @@ struct Verdict {
 /// once per batch.
 fn judge(
     stats: &[Option<WindowStats>; 6],
-    prints: bool,
+    values: Values,
     cfg: &BatchConfig,
     z_trend: f64,
 ) -> Verdict {
@@ -66,7 +75,7 @@ fn judge(
     // Scales: the run's largest force, and moments at least force scale x reference length.
     let f_scale = means(0..3).max(1e-12);
     let m_scale = means(3..6).max(f_scale * conv.reference_length_m);
-    let rule = if prints {
+    let rule = if values == Values::Prints {
         WindowRule::FixedWindow
     } else {
         conv.rule
@@ -215,17 +224,17 @@ fn read_run(
 }
 
 /// The window statistics of every needed CFD component and the raw values (window means,
-/// or the chosen print); whether the histories are force-report prints.
+/// or the chosen print); whether the values are a history or force-report prints.
 fn windows(
     h: &Histories,
     need: [bool; 6],
     cfg: &BatchConfig,
     path: &Path,
-) -> Result<([Option<WindowStats>; 6], [f64; 6], bool)> {
+) -> Result<([Option<WindowStats>; 6], [f64; 6], Values)> {
     let conv = &cfg.convergence;
     let mut stats: [Option<WindowStats>; 6] = Default::default();
     let mut raw = [0.0; 6];
-    let mut prints = false;
+    let mut values = Values::History;
     for c in 0..6 {
         if !need[c] {
             continue;
@@ -233,7 +242,9 @@ fn windows(
         let Some(hist) = &h.comps[c] else {
             return Err(columns::missing_column(c, &h.seen, path));
         };
-        prints |= hist.prints;
+        if hist.prints {
+            values = Values::Prints;
+        }
         let (fraction, min_samples, rule) = if hist.prints {
             (1.0, 1, WindowRule::FixedWindow)
         } else {
@@ -251,7 +262,7 @@ fn windows(
         }
         stats[c] = Some(s);
     }
-    Ok((stats, raw, prints))
+    Ok((stats, raw, values))
 }
 
 /// The status of a run from its verdict and its window sizes, with the notes that explain
@@ -259,7 +270,7 @@ fn windows(
 fn status_of(
     stats: &mut [Option<WindowStats>; 6],
     verdict: &Verdict,
-    prints: bool,
+    values: Values,
     cfg: &BatchConfig,
     notes: &mut Vec<String>,
 ) -> Status {
@@ -267,7 +278,7 @@ fn status_of(
     let mut status = verdict.status;
     notes.extend(verdict.note.clone());
     let n = stats.iter().flatten().map(|s| s.n).min().unwrap_or(0);
-    if prints && n < conv.force_report_prints && status == Status::Converged {
+    if values == Values::Prints && n < conv.force_report_prints && status == Status::Converged {
         status = Status::Unchecked;
         // Nothing measures this value's spread: take it as anywhere within the tolerance,
         // a uniform bound whose standard uncertainty is tolerance x scale / sqrt(3).
@@ -282,7 +293,7 @@ fn status_of(
             "only {n} print(s), {} needed to check convergence; uncertainty taken as the tolerance / sqrt(3)",
             conv.force_report_prints
         ));
-    } else if !prints && n < conv.min_samples {
+    } else if values == Values::History && n < conv.min_samples {
         status = Status::NotConverged;
         notes.push(format!(
             "window has {n} samples, fewer than {}",
@@ -303,13 +314,13 @@ pub(super) fn extract(
 ) -> Result<Sample> {
     let path = case.path.clone();
     let (format, inputs, h) = read_run(dir, &case, cfg, index)?;
-    let (mut stats, raw, prints) = windows(&h, needed_cfd(cfg, frame), cfg, &path)?;
-    let verdict = judge(&stats, prints, cfg, z_trend);
-    if prints {
+    let (mut stats, raw, values) = windows(&h, needed_cfd(cfg, frame), cfg, &path)?;
+    let verdict = judge(&stats, values, cfg, z_trend);
+    if values == Values::Prints {
         pool_print_spread(&mut stats, verdict.f_scale, verdict.m_scale);
     }
     let mut notes = h.notes;
-    let status = status_of(&mut stats, &verdict, prints, cfg, &mut notes);
+    let status = status_of(&mut stats, &verdict, values, cfg, &mut notes);
     let u_raw: [f64; 6] = std::array::from_fn(|c| stats[c].map_or(0.0, |s| s.uncertainty));
     let p_raw: [f64; 6] = std::array::from_fn(|c| stats[c].map_or(0.0, |s| s.precision));
     let centre_cfd = h.centre.or(cfg.moments.centre_m).unwrap_or([0.0; 3]);

@@ -92,12 +92,28 @@ pub struct ForceReport {
     pub blocks: Vec<ForceBlock>,
 }
 
-type Title = (
-    BlockKind,
-    Option<[f64; 3]>,
-    Option<[f64; 3]>,
-    Option<[f64; 3]>,
-);
+/// A block's title line: what it reports and the vectors it names (CFD frame).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Title {
+    kind: BlockKind,
+    /// A force block's direction vector.
+    direction: Option<[f64; 3]>,
+    /// A moment block's moment centre, m.
+    centre: Option<[f64; 3]>,
+    /// A moment block's moment axis.
+    axis: Option<[f64; 3]>,
+}
+
+impl Title {
+    fn of(kind: BlockKind) -> Self {
+        Title {
+            kind,
+            direction: None,
+            centre: None,
+            axis: None,
+        }
+    }
+}
 
 fn triplet(s: &str) -> Option<([f64; 3], &str)> {
     let s = s.trim_start();
@@ -127,26 +143,32 @@ fn parse_title(line: &str) -> Option<Title> {
     };
     let rest = rest.trim();
     if rest.is_empty() {
-        return Some((kind, None, None, None));
+        return Some(Title::of(kind));
     }
     let rest = rest.strip_prefix('-')?.trim_start();
     match kind {
         BlockKind::Forces => {
             let (d, tail) = triplet(rest.strip_prefix("Direction Vector")?)?;
-            tail.trim()
-                .is_empty()
-                .then_some((kind, Some(d), None, None))
+            tail.trim().is_empty().then_some(Title {
+                direction: Some(d),
+                ..Title::of(kind)
+            })
         }
         BlockKind::Moments => {
             let (c, tail) = triplet(rest.strip_prefix("Moment Center")?)?;
             let tail = tail.trim();
             if tail.is_empty() {
-                return Some((kind, None, Some(c), None));
+                return Some(Title {
+                    centre: Some(c),
+                    ..Title::of(kind)
+                });
             }
             let (a, tail) = triplet(tail.strip_prefix("Moment Axis")?)?;
-            tail.trim()
-                .is_empty()
-                .then_some((kind, None, Some(c), Some(a)))
+            tail.trim().is_empty().then_some(Title {
+                centre: Some(c),
+                axis: Some(a),
+                ..Title::of(kind)
+            })
         }
     }
 }
@@ -169,7 +191,7 @@ pub fn has_block(text: &str) -> bool {
     let lines: Vec<&str> = text.lines().collect();
     lines.iter().enumerate().any(|(i, l)| {
         parse_title(l).is_some_and(|t| {
-            next_nonblank(&lines, i + 1).is_some_and(|(_, g)| g.starts_with(word(t.0)))
+            next_nonblank(&lines, i + 1).is_some_and(|(_, g)| g.starts_with(word(t.kind)))
         })
     })
 }
@@ -216,7 +238,13 @@ pub fn parse(text: &str, path: &Path) -> Result<ForceReport> {
     let mut blocks = Vec::new();
     let mut i = 0;
     while i < lines.len() {
-        let Some((kind, direction, centre, axis)) = parse_title(lines[i]) else {
+        let Some(Title {
+            kind,
+            direction,
+            centre,
+            axis,
+        }) = parse_title(lines[i])
+        else {
             i += 1;
             continue;
         };
