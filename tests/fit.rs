@@ -354,24 +354,8 @@ fn a_term_held_at_its_bound_keeps_the_unconstrained_standard_error() {
         .collect();
     let (beta, st) = fit::fit_series(&nu, &y, fit::Term::Diagonal, &FitConfig::default());
     assert!(st.constrained && beta[0] == 0.0);
-    let (mut s11, mut s12, mut s22, mut b1, mut b2) = (0.0, 0.0, 0.0, 0.0, 0.0);
-    for (v, t) in nu.iter().zip(&y) {
-        let (x1, x2) = (*v, v * v);
-        s11 += x1 * x1;
-        s12 += x1 * x2;
-        s22 += x2 * x2;
-        b1 += x1 * t;
-        b2 += x2 * t;
-    }
-    let det = s11 * s22 - s12 * s12;
-    let (l, q) = ((s22 * b1 - s12 * b2) / det, (s11 * b2 - s12 * b1) / det);
+    let ([l, _], [se_l, _]) = crate::ols_by_hand(&nu, &y);
     assert!(l > 0.0, "the unconstrained L must break the bound: {l}");
-    let rss: f64 = nu
-        .iter()
-        .zip(&y)
-        .map(|(v, t)| (t - l * v - q * v * v).powi(2))
-        .sum();
-    let se_l = (s22 / det * rss / 3.0).sqrt();
     assert!(se_l > 0.0);
     assert!(
         (st.std_error[0] - se_l).abs() < 1e-9 * se_l,
