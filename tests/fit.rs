@@ -397,6 +397,36 @@ fn a_partial_batch_fits_and_says_what_is_missing() {
 }
 
 #[test]
+fn a_rudder_a_rounding_error_past_the_measured_range_takes_the_end_set() {
+    // A simulated rudder stopping at -10 degrees was seen at -10.00000024256405: that is the
+    // -10 degree set (and by the mirror, +10.00000024 is the mirror of it), while an angle
+    // a thousandth of a degree beyond the range on both sides is still refused.
+    let (f, _) = example();
+    let end = f
+        .set_at(-10.0, VelocityAxis::U, Direction::Positive)
+        .unwrap();
+    let edge = f
+        .set_at(-10.00000024256405, VelocityAxis::U, Direction::Positive)
+        .unwrap();
+    assert_eq!((edge.linear, edge.quadratic), (end.linear, end.quadratic));
+    let mirrored = f
+        .set_at(10.00000024256405, VelocityAxis::U, Direction::Positive)
+        .unwrap();
+    let plus10 = f
+        .set_at(10.0, VelocityAxis::U, Direction::Positive)
+        .unwrap();
+    assert_eq!(
+        (mirrored.linear, mirrored.quadratic),
+        (plus10.linear, plus10.quadratic)
+    );
+    assert!(f
+        .set_at(-10.001, VelocityAxis::U, Direction::Positive)
+        .is_err());
+    let nu = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    assert!(f.damping(nu, (-10.00000024256405f64).to_radians()).is_ok());
+}
+
+#[test]
 fn mirror_and_interpolation_identities_hold() {
     let (f, _) = example();
     // Interpolation reproduces measured sets and is linear between them.

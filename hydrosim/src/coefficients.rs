@@ -288,6 +288,12 @@ pub enum CoefficientError {
     },
 }
 
+/// How far (degrees) outside the measured rudder angles an angle is still taken at the end
+/// of the range: a simulated rudder that stops at the end of its travel lands a rounding
+/// error beyond it (-10.00000024 degrees was seen), and 1e-6 degrees is far below anything a
+/// rudder or a CFD set-up resolves.
+pub const RANGE_EDGE_DEG: f64 = 1e-6;
+
 impl CoefficientFile {
     /// Whether component `c` was measured (not listed in `absent`).
     pub fn is_measured(&self, c: ForceComponent) -> bool {
@@ -311,7 +317,9 @@ impl CoefficientFile {
 
     /// The set at any rudder angle `rudder_deg` (degrees, the unit the file keys its sets
     /// by): linear interpolation between neighbouring measured angles; mirror symmetry for
-    /// an angle whose opposite is in the measured range.
+    /// an angle whose opposite is in the measured range (or within [`RANGE_EDGE_DEG`] of
+    /// it). An angle within [`RANGE_EDGE_DEG`] outside the measured range that the mirror
+    /// does not cover is taken at the range's end.
     pub fn set_at(
         &self,
         rudder_deg: f64,
@@ -327,8 +335,9 @@ impl CoefficientFile {
         let (Some(&lo), Some(&hi)) = (angles.first(), angles.last()) else {
             return Err(missing);
         };
-        let inside = |d: f64| d >= lo - 1e-12 && d <= hi + 1e-12;
-        if !inside(rudder_deg) && inside(-rudder_deg) {
+        let within = |d: f64, tol: f64| d >= lo - tol && d <= hi + tol;
+        let inside = |d: f64| within(d, 1e-12);
+        if !inside(rudder_deg) && within(-rudder_deg, RANGE_EDGE_DEG) {
             // tau(delta, nu) = S tau(-delta, S nu): nu_j flips with S_j.
             let m_j = MIRROR[axis.index()];
             let d2 = if m_j < 0.0 { dir.opposite() } else { dir };
@@ -341,12 +350,13 @@ impl CoefficientFile {
                 quadratic: std::array::from_fn(|i| MIRROR[i] * m_j * s.quadratic[i]),
             });
         }
-        if !inside(rudder_deg) {
+        if !within(rudder_deg, RANGE_EDGE_DEG) {
             return Err(missing);
         }
-        let k = angles.partition_point(|&a| a < rudder_deg - 1e-12);
+        let at = rudder_deg.clamp(lo, hi);
+        let k = angles.partition_point(|&a| a < at - 1e-12);
         let a1 = angles[k.min(angles.len() - 1)];
-        if (a1 - rudder_deg).abs() <= 1e-12 || k == 0 {
+        if (a1 - at).abs() <= 1e-12 || k == 0 {
             return self.exact(a1, axis, dir).cloned().ok_or(missing);
         }
         let a0 = angles[k - 1];
@@ -354,7 +364,7 @@ impl CoefficientFile {
             (Some(a), Some(b)) => (a, b),
             _ => return Err(missing),
         };
-        let w = (rudder_deg - a0) / (a1 - a0);
+        let w = (at - a0) / (a1 - a0);
         Ok(DampingSet {
             rudder_deg,
             axis,
