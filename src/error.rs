@@ -126,6 +126,7 @@ pub fn parse_f64(field: &str, path: &Path, line: usize) -> Result<f64> {
 /// Read a file as text: refuses binary content, strips a UTF-8 BOM.
 pub fn read_text(path: &Path) -> Result<String> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    crate::session::note_input(path);
     text_from_bytes(&bytes, path)
 }
 

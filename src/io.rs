@@ -1,31 +1,236 @@
 //! Output files are written atomically: to a temporary file in the same folder, then renamed,
 //! so a failure never leaves a partial file behind.
+//!
+//! A command of the command line runs [`guarded`]: the files it reads are noted
+//! ([`note_input`]), and an output path that is one of them is refused, so that no output
+//! replaces an input of the same command; an output path that exists and is not a regular
+//! file (a symlink, a FIFO, a device, a folder) is refused too. With `defer`, every rename
+//! waits until the command has succeeded: a command that fails leaves no new file and every
+//! file it would have replaced as it was. Temporaries of killed runs (`.NAME.tmp-PID...`
+//! whose process no longer exists) are removed from a folder the first time a command
+//! writes there.
 
 use crate::error::{Error, Result};
+use crate::session::{Session, CLEANED, SESSION};
+
 use std::io::Write;
-use std::path::Path;
+
+pub use crate::session::note_input;
+use std::path::{Path, PathBuf};
+
+/// Run `f` as one command: inputs guarded against being overwritten and, with `defer`, all
+/// outputs renamed into place only when `f` succeeds or ends in a failed check (else every
+/// temporary is removed).
+pub fn guarded<T>(defer: bool, f: impl FnOnce() -> Result<T>) -> Result<T> {
+    SESSION.with(|s| {
+        *s.borrow_mut() = Some(Session {
+            defer,
+            ..Session::default()
+        })
+    });
+    let out = f();
+    let session = SESSION.with(|s| s.borrow_mut().take()).unwrap_or_default();
+    let mut pending = session.pending.into_iter();
+    // A failed check (exit code 1) is a complete result: its outputs are the evidence.
+    let complete = match &out {
+        Ok(_) => true,
+        Err(e) => matches!(e.kind, crate::error::ErrorKind::CheckFailed(_)),
+    };
+    if complete {
+        for (tmp, dest) in pending.by_ref() {
+            if let Err(e) = std::fs::rename(&tmp, &dest) {
+                let _ = std::fs::remove_file(&tmp);
+                for (t, _) in pending {
+                    let _ = std::fs::remove_file(t);
+                }
+                return Err(Error::io(&dest, e));
+            }
+        }
+    }
+    for (tmp, _) in pending {
+        let _ = std::fs::remove_file(tmp);
+    }
+    out
+}
+
+/// The canonical form of an output path that may not exist yet: its folder's canonical path
+/// and its name.
+fn canonical_output(path: &Path) -> Option<PathBuf> {
+    if let Ok(c) = path.canonicalize() {
+        return Some(c);
+    }
+    let parent = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    Some(parent.canonicalize().ok()?.join(path.file_name()?))
+}
+
+/// Refuse an output path that is an input of the running command, or that exists and is not
+/// a regular file.
+pub fn check_output(path: &Path) -> Result<()> {
+    if let Ok(m) = std::fs::symlink_metadata(path) {
+        if !m.file_type().is_file() {
+            let what = if m.file_type().is_symlink() {
+                "a symbolic link"
+            } else if m.is_dir() {
+                "a folder"
+            } else {
+                "a special file (FIFO, socket or device)"
+            };
+            return Err(Error::invalid(
+                path,
+                None,
+                format!(
+                    "expected a regular file to replace or a new path for an output, found {what}"
+                ),
+            ));
+        }
+    }
+    let Some(c) = canonical_output(path) else {
+        return Ok(());
+    };
+    let clash = SESSION.with(|s| s.borrow().as_ref().is_some_and(|s| s.inputs.contains(&c)));
+    if clash {
+        return Err(Error::invalid(
+            path,
+            None,
+            "this output would overwrite an input of the same command: choose another output path",
+        ));
+    }
+    Ok(())
+}
+
+/// Put the finished temporary `tmp` at `dest`: now, or at the end of a deferring command.
+pub fn finish_output(tmp: &Path, dest: &Path) -> Result<()> {
+    let deferred = SESSION.with(|s| match s.borrow_mut().as_mut() {
+        Some(s) if s.defer => {
+            // Written twice in one command: the later version wins.
+            if let Some(k) = s.pending.iter().position(|(_, d)| d == dest) {
+                let (old, _) = s.pending.remove(k);
+                let _ = std::fs::remove_file(old);
+            }
+            s.pending.push((tmp.to_path_buf(), dest.to_path_buf()));
+            true
+        }
+        _ => false,
+    });
+    if !deferred {
+        std::fs::rename(tmp, dest).map_err(|e| {
+            let _ = std::fs::remove_file(tmp);
+            Error::io(dest, e)
+        })?;
+    }
+    Ok(())
+}
+
+/// The temporary beside `path` that this process writes it through: `.NAME.tmp-PID` plus
+/// `suffix`; stale temporaries of dead processes in that folder are removed first.
+pub fn temporary(path: &Path, suffix: &str) -> PathBuf {
+    let parent = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    remove_stale_temporaries(parent);
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "out".into());
+    parent.join(format!(".{name}.tmp-{}{suffix}", std::process::id()))
+}
+
+/// Remove `.NAME.tmp-PID...` files of processes that no longer run from `dir` (where the
+/// system lists its processes in `/proc`; once per folder and process).
+fn remove_stale_temporaries(dir: &Path) {
+    let proc = Path::new("/proc/self");
+    if !proc.exists() || !CLEANED.with(|c| c.borrow_mut().insert(dir.to_path_buf())) {
+        return;
+    }
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    let me = std::process::id();
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let Some(pid) = stale_pid(&name) else {
+            continue;
+        };
+        if pid != me && !Path::new(&format!("/proc/{pid}")).exists() {
+            let _ = std::fs::remove_file(e.path());
+        }
+    }
+}
+
+/// The process id in a temporary's name `.NAME.tmp-PID` or `.NAME.tmp-PID.png`.
+fn stale_pid(name: &str) -> Option<u32> {
+    let rest = name.strip_prefix('.')?;
+    let (_, tail) = rest.rsplit_once(".tmp-")?;
+    let digits = tail.strip_suffix(".png").unwrap_or(tail);
+    digits.parse().ok()
+}
 
 /// Write `bytes` to `path` atomically, creating the parent folder if needed.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    check_output(path)?;
     let parent = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),
     };
     std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "out".into());
-    let tmp = parent.join(format!(".{name}.tmp-{}", std::process::id()));
+    let tmp = temporary(path, "");
     let result = (|| {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
+        f.sync_all()
     })();
     if let Err(e) = result {
         let _ = std::fs::remove_file(&tmp);
         return Err(Error::io(path, e));
     }
-    Ok(())
+    finish_output(&tmp, path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stale_temporaries_are_recognised_by_their_process_id() {
+        assert_eq!(stale_pid(".fit-report.md.tmp-4242"), Some(4242));
+        assert_eq!(stale_pid(".overview.png.tmp-17.png"), Some(17));
+        assert_eq!(stale_pid("fit-report.md"), None);
+        assert_eq!(stale_pid(".x.tmp-abc"), None);
+    }
+
+    #[test]
+    fn a_failing_deferred_command_leaves_nothing_and_an_input_is_never_an_output() {
+        let dir = tempfile::tempdir().unwrap();
+        let (a, b) = (dir.path().join("a.txt"), dir.path().join("b.txt"));
+        std::fs::write(&b, "old").unwrap();
+        let r: Result<()> = guarded(true, || {
+            write_atomic(&a, b"new a")?;
+            write_atomic(&b, b"new b")?;
+            Err(Error::invalid(&a, None, "fails after writing"))
+        });
+        assert!(r.is_err());
+        assert!(!a.exists());
+        assert_eq!(std::fs::read_to_string(&b).unwrap(), "old");
+        let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().flatten().collect();
+        assert_eq!(names.len(), 1, "temporaries left: {names:?}");
+        // The same command succeeding puts both in place.
+        guarded(true, || {
+            write_atomic(&a, b"new a")?;
+            write_atomic(&b, b"new b")
+        })
+        .unwrap();
+        assert_eq!(std::fs::read_to_string(&b).unwrap(), "new b");
+        // An input of the command is refused as an output, before anything is written.
+        let e = guarded(true, || {
+            note_input(&b);
+            write_atomic(&b, b"clobbered")
+        })
+        .unwrap_err();
+        assert!(e.to_string().contains("overwrite an input"), "{e}");
+        assert_eq!(std::fs::read_to_string(&b).unwrap(), "new b");
+    }
 }

@@ -20,6 +20,7 @@ pub mod fluent;
 pub mod io;
 pub mod manoeuvres;
 pub mod report;
+pub mod session;
 pub mod simulate;
 pub mod stats;
 pub mod synth;

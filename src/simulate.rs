@@ -38,6 +38,7 @@ pub fn read_inputs(path: &Path) -> Result<Inputs> {
     let coefficients = match (&s.damping, &s.coefficients) {
         (DampingChoice::Cfd, Some(c)) => {
             let p = dir.join(c);
+            crate::io::note_input(&p);
             Some(CoefficientFile::read(&p).map_err(|e| Error::format(&p, None, e.to_string()))?)
         }
         _ => None,

@@ -7,6 +7,7 @@ mod fit;
 mod manoeuvring;
 mod mesh;
 mod mesh_cli;
+mod outputs;
 mod props;
 mod readers;
 mod robust;

@@ -301,6 +301,18 @@ impl Hull {
         Ok(())
     }
 
+    /// The files a hull read from `path` came from: `path` and the offsets CSVs its pieces
+    /// name (relative to it).
+    pub fn input_files(&self, path: &std::path::Path) -> Vec<std::path::PathBuf> {
+        let dir = path.parent().unwrap_or(std::path::Path::new("."));
+        std::iter::once(path.to_path_buf())
+            .chain(self.pieces.iter().filter_map(|p| match p {
+                Piece::Offsets { file: Some(f), .. } => Some(dir.join(f)),
+                _ => None,
+            }))
+            .collect()
+    }
+
     /// Aft and fore ends, m.
     pub fn extent(&self) -> (f64, f64) {
         (

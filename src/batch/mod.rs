@@ -111,6 +111,9 @@ pub fn load_with(dir: &Path, allow_partial: bool) -> Result<Batch> {
             let path = dir.join(name);
             meta_inputs.push(hash_file(dir, &path)?);
             let hull = Hull::read(&path).map_err(|e| Error::format(&path, None, e.0))?;
+            hull.input_files(&path)
+                .iter()
+                .for_each(|f| crate::io::note_input(f));
             // The offsets files it names are inputs too.
             let folder = path.parent().unwrap_or(dir);
             for p in &hull.pieces {

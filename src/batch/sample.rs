@@ -113,6 +113,7 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
 
 pub(crate) fn hash_file(dir: &Path, path: &Path) -> Result<InputFile> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    crate::io::note_input(path);
     let rel = path
         .strip_prefix(dir)
         .unwrap_or(path)

@@ -1,7 +1,7 @@
 //! The hydrostatics commands: buoyancy tables of a hull or a mesh, cross-checks between any
 //! two of quadrature, mesh and CAD, and the floating equilibrium.
 
-use super::layout::Layout;
+use super::layout::{file_name_of, Layout};
 use crate::tables::{self, crosscheck, mesh};
 use hydrosim::hydrostatics::Displacement;
 use std::path::{Path, PathBuf};
@@ -26,7 +26,7 @@ pub(super) fn buoyancy(a: &BuoyancyArgs) -> crate::Result<()> {
     let json = output.unwrap_or_else(|| {
         Layout::default().tables().join(format!(
             "buoyancy-{}{}.json",
-            h.name,
+            file_name_of(&h.name),
             if report_grid { "-report-grid" } else { "" }
         ))
     });
@@ -58,7 +58,7 @@ pub(super) fn buoyancy(a: &BuoyancyArgs) -> crate::Result<()> {
 }
 
 fn plots_of(table: &hydrosim::table::BuoyancyTable, p: &Path) -> crate::Result<()> {
-    let name = table.name();
+    let name = file_name_of(&table.name());
     crate::report::buoyancy_plots::heat_maps(
         table,
         &p.join(format!("buoyancy-{name}-heatmap.png")),

@@ -72,3 +72,25 @@ pub(super) fn batch_name(dir: &Path) -> String {
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "batch".into())
 }
+
+/// A name from an input file (a hull's or a scenario's) made safe for a default output file
+/// name: every character but letters, digits, `-`, `_` and `.` becomes `_`, and leading dots
+/// are dropped, so that a name such as `../../x` cannot put a file outside the output folder.
+pub fn file_name_of(name: &str) -> String {
+    let s: String = name
+        .chars()
+        .map(|c| {
+            if c.is_alphanumeric() || matches!(c, '-' | '_' | '.') {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    let s = s.trim_start_matches('.').to_string();
+    if s.is_empty() {
+        "unnamed".into()
+    } else {
+        s
+    }
+}

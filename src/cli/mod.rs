@@ -82,7 +82,11 @@ impl Command {
 
 /// Run a parsed command line; errors are printed to stderr with a non-zero exit code.
 pub fn run(cli: Cli) -> ExitCode {
-    match cli.command.run() {
+    // Every command but `run` is all or nothing: its outputs are renamed into place only when
+    // it succeeds. `run` is a sequence of jobs, each atomic, whose later steps read what the
+    // earlier ones wrote. Every command refuses to write over what it reads.
+    let defer = !matches!(cli.command, Command::Run(_));
+    match crate::io::guarded(defer, || cli.command.run()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) if matches!(e.kind, crate::ErrorKind::CheckFailed(_)) => {
             eprintln!("check failed: {e}");

@@ -170,6 +170,11 @@ fn fit(b: &Batch, coef: &Path, report_dir: &Path, plots: Option<&Path>) -> crate
 /// `hydrofit run`: ingest and fit the batch, make and fit the realistic campaign, the
 /// default buoyancy table and mesh with its cross-check, and every validation scenario.
 fn run_all(batch: &Path, layout: &Layout, scenarios: &Path) -> crate::Result<()> {
+    // Every scenario is read and checked (with the files it names) before the first step,
+    // so that a bad one stops the job before it has written anything.
+    for f in scenario_files(scenarios)? {
+        crate::session::checking(|| crate::simulate::read_inputs(&f))?;
+    }
     let dir = layout.batch_reports(batch);
     let b = ingest(batch, &dir.join("samples.csv"), false)?;
     let coef = layout.coefficient_file(batch);
@@ -215,9 +220,8 @@ fn run_all(batch: &Path, layout: &Layout, scenarios: &Path) -> crate::Result<()>
     Ok(())
 }
 
-/// Every scenario of `scenarios` simulated, and the validation summary.
-fn validation_runs(layout: &Layout, scenarios: &Path) -> crate::Result<()> {
-    // The report's validation cases.
+/// The scenario files (`*.toml`) of the folder `scenarios`, sorted.
+fn scenario_files(scenarios: &Path) -> crate::Result<Vec<PathBuf>> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(scenarios)
         .map_err(|e| crate::Error::io(scenarios, e))?
         .flatten()
@@ -225,8 +229,13 @@ fn validation_runs(layout: &Layout, scenarios: &Path) -> crate::Result<()> {
         .filter(|p| p.extension().is_some_and(|x| x == "toml"))
         .collect();
     files.sort();
+    Ok(files)
+}
+
+/// Every scenario of `scenarios` simulated, and the validation summary.
+fn validation_runs(layout: &Layout, scenarios: &Path) -> crate::Result<()> {
     let mut figures = Vec::new();
-    for f in files {
+    for f in scenario_files(scenarios)? {
         let name = f
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())

@@ -1,6 +1,6 @@
 //! The tool commands: simulation, added mass, synthetic batches.
 
-use super::layout::Layout;
+use super::layout::{file_name_of, Layout};
 use crate::synth::{self, SynthOptions};
 use hydrosim::added_mass::{AddedMassMethod, AddedMassSettings};
 use std::path::{Path, PathBuf};
@@ -24,7 +24,11 @@ pub(super) fn simulate(scenario: &Path, output: Option<PathBuf>) -> crate::Resul
     let t0 = std::time::Instant::now();
     let tr = crate::simulate::run(scenario, &s, &m)?;
     let wall = t0.elapsed().as_secs_f64();
-    let out = output.unwrap_or_else(|| Layout::default().sim().join(format!("{}.csv", s.name)));
+    let out = output.unwrap_or_else(|| {
+        Layout::default()
+            .sim()
+            .join(format!("{}.csv", file_name_of(&s.name)))
+    });
     crate::io::write_atomic(&out, crate::simulate::csv(&tr).as_bytes())?;
     let png = out.with_extension("png");
     crate::report::sim_plots::figure(&tr, &format!("{}: {}", s.name, s.description), &png)?;
@@ -231,11 +235,22 @@ pub struct SynthArgs {
     /// one with an outlier; their truth is in ground_truth.json's `derivatives`.
     #[arg(long)]
     pub manoeuvring: bool,
+    /// Write into a folder that already holds files (they may be replaced).
+    #[arg(long)]
+    pub force: bool,
 }
 
 impl SynthArgs {
-    /// Write the batch.
+    /// Write the batch (into an empty or new folder unless `--force`).
     pub fn run(self) -> crate::Result<()> {
+        let occupied = std::fs::read_dir(&self.out_dir).is_ok_and(|mut d| d.next().is_some());
+        if occupied && !self.force {
+            return Err(crate::Error::invalid(
+                &self.out_dir,
+                None,
+                "expected an empty or new folder for the synthetic batch (it would replace cases.csv, batch.toml and run files there); pass --force to write into it",
+            ));
+        }
         synth(&self)
     }
 }

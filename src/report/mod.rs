@@ -22,7 +22,8 @@ pub fn register_font() {
     });
 }
 
-/// A PNG written atomically: draw into a temporary `.png` beside the target, then rename.
+/// A PNG written atomically: draw into a temporary `.png` beside the target, then rename
+/// (at the end of the command, see [`crate::io`]).
 pub struct Png {
     target: PathBuf,
     tmp: PathBuf,
@@ -32,16 +33,12 @@ impl Png {
     /// Prepare a PNG at `target` (its folder is created).
     pub fn new(target: &Path) -> Result<Self> {
         register_font();
+        crate::io::check_output(target)?;
         let parent = target.parent().unwrap_or(Path::new("."));
         std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
-        let name = target
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        let tmp = parent.join(format!(".{name}.tmp-{}.png", std::process::id()));
         Ok(Png {
             target: target.to_path_buf(),
-            tmp,
+            tmp: crate::io::temporary(target, ".png"),
         })
     }
 
@@ -52,10 +49,7 @@ impl Png {
 
     /// Rename the finished file into place (after the drawing area was presented and dropped).
     pub fn finish(self) -> Result<PathBuf> {
-        std::fs::rename(&self.tmp, &self.target).map_err(|e| {
-            let _ = std::fs::remove_file(&self.tmp);
-            Error::io(&self.target, e)
-        })?;
+        crate::io::finish_output(&self.tmp, &self.target)?;
         Ok(self.target)
     }
 

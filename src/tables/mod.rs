@@ -18,7 +18,13 @@ use std::path::Path;
 pub fn read_hull(path: Option<&Path>) -> Result<Hull> {
     match path {
         None => Ok(Hull::default()),
-        Some(p) => Hull::read(p).map_err(|e| Error::format(p, None, e.0)),
+        Some(p) => {
+            let hull = Hull::read(p).map_err(|e| Error::format(p, None, e.0))?;
+            hull.input_files(p)
+                .iter()
+                .for_each(|f| crate::io::note_input(f));
+            Ok(hull)
+        }
     }
 }
 

@@ -58,6 +58,7 @@ impl MeshBody {
 /// bad facet and, in an ASCII file, its line.
 pub fn load(path: &std::path::Path) -> crate::Result<MeshBody> {
     let bytes = std::fs::read(path).map_err(|e| crate::Error::io(path, e))?;
+    crate::io::note_input(path);
     let facets = super::stl::parse(&bytes, path)?;
     let mesh = Mesh::from_triangles(&facets.tris);
     MeshBody::new(

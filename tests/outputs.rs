@@ -1,0 +1,281 @@
+//! Outputs never touch inputs, and a failing command leaves nothing: each case runs the
+//! command line in a folder of real inputs, expects exit code 2 with an error naming the
+//! file and what was expected, and finds every file of the folder as it was (contents
+//! compared byte for byte) and no new file.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// Every file below `dir` with its bytes.
+fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
+    let mut out = BTreeMap::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap().flatten() {
+            let p = e.path();
+            let t = std::fs::symlink_metadata(&p).unwrap().file_type();
+            if t.is_dir() {
+                stack.push(p);
+            } else {
+                let bytes = if t.is_file() {
+                    std::fs::read(&p).unwrap()
+                } else {
+                    b"<special>".to_vec()
+                };
+                out.insert(p.strip_prefix(dir).unwrap().to_path_buf(), bytes);
+            }
+        }
+    }
+    out
+}
+
+/// A folder with a batch (`b/`, rudder 0 surge runs of the example), a scenario whose
+/// coefficient file is beside it, a hull, an STL mesh and a CAD table.
+fn inputs() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    let sub = crate::example_subset("0", "x", "[grid]\nallow_partial = true\n");
+    let copy = |from: &Path, to: &Path| {
+        std::fs::create_dir_all(to.parent().unwrap()).unwrap();
+        std::fs::copy(from, to).unwrap();
+    };
+    for (rel, _) in snapshot(sub.path()) {
+        copy(&sub.path().join(&rel), &dir.path().join("b").join(&rel));
+    }
+    let root = crate::root();
+    copy(
+        &root.join("coefficients/example.json"),
+        &dir.path().join("example.json"),
+    );
+    let scenario = std::fs::read_to_string(root.join("hydrosim/scenarios/float-level.toml"))
+        .unwrap()
+        .replace("../../coefficients/example.json", "example.json")
+        .replace("duration_s = 300.0", "duration_s = 2.0");
+    crate::write(dir.path(), "s.toml", &scenario);
+    crate::write(
+        dir.path(),
+        "h.toml",
+        "name = \"h\"\n[[piece]]\nkind = \"cylinder\"\nx0 = -0.6\nx1 = 0.6\nr = 0.06875\n",
+    );
+    copy(
+        &root.join("coefficients/hull-report-cylinder.stl"),
+        &dir.path().join("m.stl"),
+    );
+    copy(
+        &root.join("tests/fixtures/cad-closed-form.csv"),
+        &dir.path().join("c.csv"),
+    );
+    dir
+}
+
+/// Run `hydrofit args` in `dir` (paths relative to it).
+fn run(dir: &Path, args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_hydrofit"))
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn an_output_that_is_an_input_or_not_a_regular_file_is_refused_and_nothing_changes() {
+    let overwrite = "overwrite an input of the same command";
+    let cases: [(&[&str], &str, &str); 12] = [
+        (
+            &["ingest", "b", "-o", "b/cases.csv"],
+            "b/cases.csv",
+            overwrite,
+        ),
+        (
+            &["fit", "b", "-o", "b/batch.toml"],
+            "b/batch.toml",
+            overwrite,
+        ),
+        (&["fit", "b", "-o", "b/cases.csv"], "b/cases.csv", overwrite),
+        (&["simulate", "s.toml", "-o", "s.toml"], "s.toml", overwrite),
+        (
+            &["simulate", "s.toml", "-o", "example.json"],
+            "example.json",
+            overwrite,
+        ),
+        (
+            &["buoyancy", "--stl", "m.stl", "-o", "m.stl"],
+            "m.stl",
+            overwrite,
+        ),
+        (
+            &["buoyancy", "--hull", "h.toml", "-o", "h.toml"],
+            "h.toml",
+            overwrite,
+        ),
+        (
+            &["added-mass", "--hull", "h.toml", "-o", "h.toml"],
+            "h.toml",
+            overwrite,
+        ),
+        (
+            &["crosscheck", "--cad", "c.csv", "-o", "c.csv"],
+            "c.csv",
+            overwrite,
+        ),
+        (
+            &["ingest", "b", "-o", "link.csv"],
+            "link.csv",
+            "found a symbolic link",
+        ),
+        (&["ingest", "b", "-o", "b"], "b", "found a folder"),
+        (&["synth", "b"], "b", "pass --force"),
+    ];
+    for (args, named, expected) in cases {
+        let dir = inputs();
+        std::os::unix::fs::symlink(dir.path().join("b/cases.csv"), dir.path().join("link.csv"))
+            .unwrap();
+        let before = snapshot(dir.path());
+        let o = run(dir.path(), args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains(named) && err.contains(expected),
+            "{args:?}: {err}"
+        );
+        let after = snapshot(dir.path());
+        assert!(before == after, "{args:?} changed the folder: {err}");
+    }
+}
+
+#[test]
+fn a_fifo_is_not_replaced_by_a_regular_file() {
+    let dir = inputs();
+    let fifo = dir.path().join("pipe.csv");
+    let made = Command::new("mkfifo").arg(&fifo).status();
+    if !made.is_ok_and(|s| s.success()) {
+        eprintln!("skipped: mkfifo is not available here");
+        return;
+    }
+    let before = snapshot(dir.path());
+    let o = run(dir.path(), &["ingest", "b", "-o", "pipe.csv"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("special file"), "{err}");
+    assert!(before == snapshot(dir.path()));
+}
+
+#[test]
+fn a_fit_whose_plots_cannot_be_written_leaves_no_coefficient_file_and_no_report() {
+    // `--plots` names a regular file, so no plot folder can be made: the command fails
+    // after the coefficient file and the report were ready, and neither appears; a previous
+    // coefficient file at the output path stays as it was.
+    let dir = inputs();
+    crate::write(dir.path(), "not-a-folder", "x");
+    crate::write(dir.path(), "out/coefficients.json", "previous");
+    let before = snapshot(dir.path());
+    let o = run(
+        dir.path(),
+        &[
+            "fit",
+            "b",
+            "-o",
+            "out/coefficients.json",
+            "--plots",
+            "not-a-folder/p",
+        ],
+    );
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(
+        before == snapshot(dir.path()),
+        "the failed fit left or changed files"
+    );
+    // The same fit with a writable plot folder writes all of it.
+    let o = run(
+        dir.path(),
+        &[
+            "fit",
+            "b",
+            "-o",
+            "out/coefficients.json",
+            "--plots",
+            "plots",
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        std::fs::read_to_string(dir.path().join("out/coefficients.json"))
+            .unwrap()
+            .contains("hydrofit.coefficients")
+    );
+    assert!(dir.path().join("out/fit-report.md").exists());
+    assert!(dir.path().join("plots").read_dir().unwrap().count() > 5);
+}
+
+#[test]
+fn a_name_cannot_put_a_default_output_outside_the_reports_folder() {
+    // A hull named "../../escape" tabulated with the default output path: the file lands in
+    // reports/tables/ under a sanitised name, and nothing appears outside reports/.
+    let dir = inputs();
+    crate::write(
+        dir.path(),
+        "evil.toml",
+        "name = \"../../escape\"\n[[piece]]\nkind = \"cylinder\"\nx0 = -0.6\nx1 = 0.6\nr = 0.06875\n",
+    );
+    let before = snapshot(dir.path());
+    let o = run(dir.path(), &["buoyancy", "--hull", "evil.toml"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let after = snapshot(dir.path());
+    let new: Vec<&PathBuf> = after.keys().filter(|k| !before.contains_key(*k)).collect();
+    assert!(!new.is_empty());
+    for p in new {
+        assert!(p.starts_with("reports/tables"), "{}", p.display());
+        assert!(!p.to_string_lossy().contains('/') || p.components().count() == 3);
+    }
+    assert!(!dir.path().parent().unwrap().join("escape.json").exists());
+}
+
+#[test]
+fn a_killed_runs_temporaries_are_removed_by_the_next_run() {
+    // A temporary of a process that no longer exists (pid 2^22 + 1 is beyond the kernel's
+    // default maximum) beside a fresh output is removed when the next command writes there.
+    let dir = inputs();
+    let stale = dir.path().join("out/.samples.csv.tmp-4194305");
+    crate::write(dir.path(), "out/.samples.csv.tmp-4194305", "half");
+    let o = run(dir.path(), &["ingest", "b", "-o", "out/samples.csv"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(!stale.exists());
+    assert!(dir.path().join("out/samples.csv").exists());
+}
+
+#[test]
+fn run_with_a_bad_scenario_stops_before_writing_anything() {
+    // A scenario folder with one good scenario and one whose event has no value: `run`
+    // refuses it, naming the file and the line, before the first step writes a file.
+    let dir = inputs();
+    let root = crate::root();
+    let good = std::fs::read_to_string(root.join("hydrosim/scenarios/float-level.toml"))
+        .unwrap()
+        .replace("../../coefficients/example.json", "../example.json");
+    crate::write(dir.path(), "sc/a.toml", &good);
+    crate::write(
+        dir.path(),
+        "sc/z.toml",
+        "name = \"z\"\nduration_s = 5.0\n[[event]]\nt_s = 1.0\naction = \"heading\"\n",
+    );
+    let before = snapshot(dir.path());
+    let o = run(
+        dir.path(),
+        &["run", "--batch", "b", "--reports", "r", "--scenarios", "sc"],
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("z.toml") && err.contains("needs a value"),
+        "{err}"
+    );
+    assert!(
+        before == snapshot(dir.path()),
+        "run wrote files before refusing"
+    );
+}
