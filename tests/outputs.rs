@@ -279,3 +279,137 @@ fn run_with_a_bad_scenario_stops_before_writing_anything() {
         "run wrote files before refusing"
     );
 }
+
+#[test]
+fn absurd_values_and_readers_that_would_guess_are_refused_with_the_place() {
+    // Each case edits one input of the folder (or passes one option), runs the command, and
+    // expects exit 2, the message, and no new or changed file besides the edit itself.
+    let frp = "Forces - Direction Vector (1 0 0)\n   Forces [lbf]\nZone  Pressure Viscous Total\nhull 1 2 3\n-----\nNet 1 2 3\n";
+    let cases: [(&str, &str, &[&str], &str); 11] = [
+        (
+            "cases.csv",
+            "0,x,+,0.3\n=>1e300,x,+,0.3",
+            &["ingest", "b", "-o", "s.csv"],
+            "rudder_deg must be within +-90",
+        ),
+        (
+            "cases.csv",
+            "0,x,+,0.3\n=>0,x,+,1e300",
+            &["ingest", "b", "-o", "s.csv"],
+            "speed_mps must be at most 50",
+        ),
+        (
+            "batch.toml",
+            "density_kg_m3 = 1e300\n",
+            &["ingest", "b", "-o", "s.csv"],
+            "density_kg_m3 must be a water density",
+        ),
+        (
+            "batch.toml",
+            "[added_mass]\npanels = 100000000\n",
+            &["fit", "b", "-o", "c.json"],
+            "added_mass.panels must be 16 to 4000",
+        ),
+        (
+            "",
+            "",
+            &["equilibrium", "--mass", "nan"],
+            "expected a finite number",
+        ),
+        ("", "", &["equilibrium", "--mass=-5"], "above 0"),
+        (
+            "",
+            "",
+            &["equilibrium", "--density", "1e300"],
+            "water density",
+        ),
+        (
+            "",
+            "",
+            &["added-mass", "--density", "nan", "-o", "a.json"],
+            "expected a finite number",
+        ),
+        (
+            "",
+            "",
+            &[
+                "crosscheck",
+                "--cad",
+                "c.csv",
+                "--tol-volume",
+                "nan",
+                "-o",
+                "x.csv",
+            ],
+            "expected a finite number",
+        ),
+        (
+            "frp",
+            frp,
+            &["ingest", "b", "-o", "s.csv"],
+            "Forces in 'lbf': expected N",
+        ),
+        (
+            "stl",
+            "",
+            &["buoyancy", "--stl", "m.stl", "-o", "t.json"],
+            "header says",
+        ),
+    ];
+    for (file, edit, args, expected) in cases {
+        let dir = inputs();
+        match file {
+            "cases.csv" => {
+                // "A=>B": replace the row ending "A" with the row "B" (same file column).
+                let (from, to) = edit.split_once("=>").unwrap();
+                let p = dir.path().join("b/cases.csv");
+                let text = std::fs::read_to_string(&p).unwrap();
+                let line = text.lines().find(|l| l.ends_with(from.trim())).unwrap();
+                let name = line.split(',').next().unwrap();
+                let new = text.replacen(line, &format!("{name},{to}"), 1);
+                std::fs::write(&p, new).unwrap();
+            }
+            "batch.toml" => {
+                // The example's own density line replaced, or a table added at the end.
+                let p = dir.path().join("b/batch.toml");
+                let text = std::fs::read_to_string(&p).unwrap();
+                let new = if edit.starts_with("density") {
+                    text.replace("density_kg_m3 = 1025.0\n", edit)
+                } else {
+                    format!("{text}\n{edit}")
+                };
+                assert_ne!(new, text);
+                std::fs::write(&p, new).unwrap();
+            }
+            "frp" => {
+                let p = dir.path().join("b/cases.csv");
+                let text = std::fs::read_to_string(&p).unwrap();
+                let first = text
+                    .lines()
+                    .nth(1)
+                    .unwrap()
+                    .split(',')
+                    .next()
+                    .unwrap()
+                    .to_string();
+                std::fs::write(dir.path().join("b").join(&first), edit).unwrap();
+            }
+            "stl" => {
+                // A binary STL cut short: its count says more facets than it holds.
+                let p = dir.path().join("m.stl");
+                let bytes = std::fs::read(&p).unwrap();
+                std::fs::write(&p, &bytes[..bytes.len() - 50]).unwrap();
+            }
+            _ => {}
+        }
+        let before = snapshot(dir.path());
+        let o = run(dir.path(), args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(expected), "{args:?}: {err}");
+        assert!(
+            before == snapshot(dir.path()),
+            "{args:?} left or changed files"
+        );
+    }
+}

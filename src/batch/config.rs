@@ -292,10 +292,16 @@ impl BatchConfig {
 
     fn validate(&self, path: &Path) -> Result<()> {
         let bad = |m: String| Err(Error::invalid(path, None, m));
-        if !(self.density_kg_m3.is_finite() && self.density_kg_m3 > 0.0) {
+        if !(self.density_kg_m3.is_finite() && (500.0..=2000.0).contains(&self.density_kg_m3)) {
             return bad(format!(
-                "density_kg_m3 must be positive, found {}",
+                "density_kg_m3 must be a water density from 500 to 2000 kg/m^3 (fresh water 1000, sea water 1025), found {}",
                 self.density_kg_m3
+            ));
+        }
+        if !(16..=4000).contains(&self.added_mass.panels) {
+            return bad(format!(
+                "added_mass.panels must be 16 to 4000 (the command line's cap: 4000 panels and their half take a few seconds; more only costs), found {}",
+                self.added_mass.panels
             ));
         }
         self.frame_map(path)?;

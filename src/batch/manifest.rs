@@ -319,6 +319,15 @@ fn header_columns(
     Ok((headers, col))
 }
 
+/// The largest rudder angle a row may give, degrees: no rudder turns further.
+pub const MAX_RUDDER_DEG: f64 = 90.0;
+/// The largest speed a row may give, m/s: 50 m/s is far beyond any run of a small marine robot
+/// (and of incompressible flow at model scale), so a larger value is a unit or typing error.
+pub const MAX_SPEED_MPS: f64 = 50.0;
+/// The largest rotation rate of a rotating-frame run, rad/s (|r| L / U about 0.1 to 0.5 in
+/// practice; 10 rad/s is a degrees-for-radians error).
+pub const MAX_RATE_RAD_S: f64 = 10.0;
+
 /// One manifest row's fields, checked.
 struct RowFields {
     file: String,
@@ -358,6 +367,13 @@ fn row_fields(
         ));
     }
     let rudder_deg = crate::error::parse_f64(get(1)?, path, line)?;
+    if rudder_deg.abs() > MAX_RUDDER_DEG {
+        return Err(Error::invalid(
+            path,
+            Some(line),
+            format!("rudder_deg must be within +-{MAX_RUDDER_DEG} degrees (a rudder angle, in degrees), found {rudder_deg}"),
+        ));
+    }
     let axis_s = get(2)?;
     let axis = CfdAxis::from_name(axis_s.trim()).ok_or_else(|| {
         Error::invalid(
@@ -378,6 +394,13 @@ fn row_fields(
         }
     };
     let speed_mps = crate::error::parse_f64(get(4)?, path, line)?;
+    if speed_mps > MAX_SPEED_MPS {
+        return Err(Error::invalid(
+            path,
+            Some(line),
+            format!("speed_mps must be at most {MAX_SPEED_MPS} m/s (beyond it a CFD run of a small robot is a unit error: the speed is in m/s), found {speed_mps}"),
+        ));
+    }
     if speed_mps <= 0.0 {
         return Err(Error::invalid(
             path,
@@ -414,6 +437,16 @@ fn motion_fields(
                 Some(line),
                 format!(
                     "{} must be within +-90 degrees (exclusive), found {}",
+                    MOTION_COLUMNS[k], v[k]
+                ),
+            ));
+        }
+        if k >= 2 && v[k].abs() > MAX_RATE_RAD_S {
+            return Err(Error::invalid(
+                path,
+                Some(line),
+                format!(
+                    "{} must be within +-{MAX_RATE_RAD_S} rad/s (a rotating-arm run turns a body length in a second or more; degrees per second?), found {}",
                     MOTION_COLUMNS[k], v[k]
                 ),
             ));

@@ -2,6 +2,7 @@
 //! two of quadrature, mesh and CAD, and the floating equilibrium.
 
 use super::layout::{file_name_of, Layout};
+use super::values;
 use crate::tables::{self, crosscheck, mesh};
 use hydrosim::hydrostatics::Displacement;
 use std::path::{Path, PathBuf};
@@ -328,10 +329,10 @@ pub struct CrosscheckArgs {
     pub output: Option<PathBuf>,
     /// Tolerance on the volume, relative (default 1e-3 for CAD, 1e-3 of the hull volume
     /// for a mesh).
-    #[arg(long, default_value_t = 1e-3)]
+    #[arg(long, default_value_t = 1e-3, value_parser = values::positive)]
     pub tol_volume: f64,
     /// Tolerance on the centre of buoyancy, m.
-    #[arg(long, default_value_t = 1e-3)]
+    #[arg(long, default_value_t = 1e-3, value_parser = values::positive)]
     pub tol_position: f64,
 }
 
@@ -352,16 +353,16 @@ pub struct EquilibriumArgs {
     #[arg(long)]
     pub stl: Option<PathBuf>,
     /// Mass, kg.
-    #[arg(long, default_value_t = 17.5)]
+    #[arg(long, default_value_t = 17.5, value_parser = values::positive)]
     pub mass: f64,
     /// Centre of gravity, body x, m.
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true, value_parser = values::finite)]
     pub cog_x: f64,
     /// Centre of gravity, body z (down), m.
-    #[arg(long, default_value_t = 0.02, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 0.02, allow_hyphen_values = true, value_parser = values::finite)]
     pub cog_z: f64,
     /// Water density, kg/m^3.
-    #[arg(long, default_value_t = 1025.0)]
+    #[arg(long, default_value_t = 1025.0, value_parser = values::density)]
     pub density: f64,
 }
 

@@ -7,6 +7,7 @@ mod hydrostatics;
 mod layout;
 mod pipeline;
 mod tools;
+mod values;
 
 pub use hydrostatics::{BuoyancyArgs, CrosscheckArgs, EquilibriumArgs};
 pub use layout::Layout;

@@ -1,6 +1,7 @@
 //! The tool commands: simulation, added mass, synthetic batches.
 
 use super::layout::{file_name_of, Layout};
+use super::values;
 use crate::synth::{self, SynthOptions};
 use hydrosim::added_mass::{AddedMassMethod, AddedMassSettings};
 use std::path::{Path, PathBuf};
@@ -151,7 +152,7 @@ pub struct AddedMassArgs {
     #[arg(long, default_value_t = hydrosim::panel::DEFAULT_PANELS, value_parser = parse_panels)]
     pub panels: usize,
     /// Water density, kg/m^3.
-    #[arg(long, default_value_t = 1025.0)]
+    #[arg(long, default_value_t = 1025.0, value_parser = values::density)]
     pub density: f64,
     /// Write the entry as JSON here.
     #[arg(short, long)]

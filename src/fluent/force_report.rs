@@ -232,6 +232,37 @@ fn parse_row(rest: &str, path: &Path, ln: usize) -> Result<ZoneValues> {
     }
 }
 
+/// Refuse a group line whose unit (`[N]`, `(n)`, `[N-m]` ...) is not SI: a report in
+/// `lbf` or `kgf` would otherwise be read as newtons.
+fn check_unit(group: &str, kind: BlockKind, path: &Path, line: usize) -> Result<()> {
+    let rest = &group[word(kind).len()..];
+    let open = rest.find(['[', '(']);
+    let Some(o) = open else { return Ok(()) };
+    let close = rest[o + 1..].find([']', ')']).map(|c| o + 1 + c);
+    let Some(c) = close else { return Ok(()) };
+    let unit = rest[o + 1..c].trim().to_ascii_lowercase().replace(' ', "");
+    let ok = match kind {
+        BlockKind::Forces => unit == "n",
+        BlockKind::Moments => matches!(unit.as_str(), "n-m" | "nm" | "n*m" | "n.m"),
+    };
+    if ok {
+        return Ok(());
+    }
+    Err(Error::invalid(
+        path,
+        Some(line),
+        format!(
+            "{} in '{}': expected {} (SI); export the report in SI units",
+            word(kind),
+            &rest[o + 1..c],
+            match kind {
+                BlockKind::Forces => "N",
+                BlockKind::Moments => "N-m",
+            }
+        ),
+    ))
+}
+
 /// Parse every force and moment block of a report or transcript.
 pub fn parse(text: &str, path: &Path) -> Result<ForceReport> {
     let lines: Vec<&str> = text.lines().collect();
@@ -255,6 +286,7 @@ pub fn parse(text: &str, path: &Path) -> Result<ForceReport> {
             i += 1;
             continue;
         };
+        check_unit(group, kind, path, g + 1)?;
         let Some((z, zone_hdr)) = next_nonblank(&lines, g + 1) else {
             return Err(Error::format(
                 path,

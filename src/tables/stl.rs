@@ -58,6 +58,21 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<Facets> {
             lines: Vec::new(),
         });
     }
+    // Not text (a NUL byte, or no 'solid' at the start) yet not the binary layout either: the
+    // binary header's facet count disagrees with the file's length.
+    let text = !bytes.contains(&0) && bytes.trim_ascii_start().starts_with(b"solid");
+    if !text && bytes.len() >= 84 {
+        let n = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as u64;
+        return Err(Error::format(
+            path,
+            None,
+            format!(
+                "a binary STL's header says {n} facets, which take 84 + 50 x {n} = {} bytes, but the file has {} bytes (truncated, or not an STL)",
+                84 + 50 * n,
+                bytes.len()
+            ),
+        ));
+    }
     parse_ascii(bytes, path)
 }
 

@@ -1,0 +1,33 @@
+//! Parsers of the command line's numbers: each takes only values in its domain and says
+//! which (clap prints the message with the option's name).
+
+/// A finite number.
+pub fn finite(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|e| format!("{e}: expected a number, found '{s}'"))?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(format!("expected a finite number, found '{s}'"))
+    }
+}
+
+/// A finite number above 0 (a mass in kg, a tolerance).
+pub fn positive(s: &str) -> Result<f64, String> {
+    match finite(s)? {
+        v if v > 0.0 => Ok(v),
+        v => Err(format!("expected a finite number above 0, found {v}")),
+    }
+}
+
+/// A water density, 500 to 2000 kg/m^3 (fresh water 1000, sea water 1025).
+pub fn density(s: &str) -> Result<f64, String> {
+    match finite(s)? {
+        v if (500.0..=2000.0).contains(&v) => Ok(v),
+        v => Err(format!(
+            "expected a water density from 500 to 2000 kg/m^3 (fresh 1000, sea 1025), found {v}"
+        )),
+    }
+}
