@@ -413,3 +413,73 @@ fn absurd_values_and_readers_that_would_guess_are_refused_with_the_place() {
         );
     }
 }
+
+#[test]
+fn jobs_beyond_their_caps_are_refused_with_the_estimate_and_the_setting_to_change() {
+    let dir = inputs();
+    let scenario = std::fs::read_to_string(dir.path().join("s.toml")).unwrap();
+    let cases = [
+        (
+            scenario.replace("output_rate_hz = 10.0", "output_rate_hz = 1e7"),
+            "output rows",
+        ),
+        (
+            scenario.replace("duration_s = 2.0", "duration_s = 1e12"),
+            "lower output_rate_hz or duration_s",
+        ),
+        (
+            scenario.replace("step_s = 0.005", "step_s = 1e-8"),
+            "raise step_s",
+        ),
+        (
+            scenario.replace(
+                "integrator = \"rk4\"",
+                "integrator = \"dp45\"\ntolerance = [0.0, 0.0]",
+            ),
+            "relative tolerance must be at least",
+        ),
+    ];
+    for (text, expected) in cases {
+        assert_ne!(text, scenario, "{expected}: the edit did not apply");
+        crate::write(dir.path(), "cap.toml", &text);
+        let before = snapshot(dir.path());
+        let o = run(dir.path(), &["simulate", "cap.toml", "-o", "t.csv"]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{expected}: {err}");
+        assert!(err.contains("cap.toml") && err.contains(expected), "{err}");
+        assert!(before == snapshot(dir.path()));
+    }
+    // A heel axis of a thousandth of a degree over a full turn: 360,001 heels.
+    let o = run(
+        dir.path(),
+        &[
+            "buoyancy",
+            "--stl",
+            "m.stl",
+            "--heel-deg",
+            "-180",
+            "180",
+            "0.001",
+            "-o",
+            "t.json",
+        ],
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("poses, beyond the cap") && err.contains("--heel-deg"),
+        "{err}"
+    );
+    // The report's cylinder exported in millimetres: refused with the hint.
+    let mm: Vec<[[f64; 3]; 3]> =
+        hydrofit::tables::stl::mesh_hull(&hydrosim::hull::Hull::default(), 64, 4)
+            .iter()
+            .map(|t| t.map(|p| p.map(|c| 1000.0 * c)))
+            .collect();
+    hydrofit::tables::stl::write_binary(&mm, &dir.path().join("mm.stl"), "mm").unwrap();
+    let o = run(dir.path(), &["buoyancy", "--stl", "mm.stl", "-o", "t.json"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("millimetres?"), "{err}");
+    assert!(!dir.path().join("t.json").exists());
+}

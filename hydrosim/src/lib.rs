@@ -20,7 +20,7 @@
 //! centre of buoyancy by quadrature, equilibrium), [`table`] (the buoyancy lookup table),
 //! [`dynamics`] (M_RB, C_RB, C_A, kinematics), [`robot`] (parameters and actuators),
 //! [`integrate`] (RK4, Dormand-Prince 5(4)), [`state`] (the simulator's state), [`scenario`]
-//! (scenario files), [`lift`] (body lift and the rudder at its effective angle),
+//! (scenario files; [`event`] their timed events), [`lift`] (body lift and the rudder at its effective angle),
 //! [`autopilot`] (control laws, their designs and a model's resolved autopilots),
 //! [`manoeuvres`] (the ITTC manoeuvres built from a scenario and measured) and [`sim`]
 //! (running a scenario: `sim::types` the plain types, `sim::model` the model and its
@@ -34,6 +34,7 @@ pub mod analytic;
 pub mod autopilot;
 pub mod coefficients;
 pub mod dynamics;
+pub mod event;
 pub mod frame;
 pub mod hull;
 pub mod hydrostatics;

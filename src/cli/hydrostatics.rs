@@ -7,6 +7,10 @@ use crate::tables::{self, crosscheck, mesh};
 use hydrosim::hydrostatics::Displacement;
 use std::path::{Path, PathBuf};
 
+/// The most poses a mesh table may have (depths x pitches x heels): each pose holds ten
+/// numbers, so 1.5e7 poses are about 1 GB.
+const MAX_MESH_POSES: f64 = 1.5e7;
+
 fn stem(p: &Path) -> String {
     p.file_stem()
         .map(|s| s.to_string_lossy().into_owned())
@@ -83,20 +87,14 @@ pub(super) struct MeshTableOptions {
     pub plots: Option<PathBuf>,
 }
 
-/// `hydrofit buoyancy --stl`: check the mesh, sweep the table, write it (and the upright
-/// slice for the simulator).
-pub(super) fn buoyancy_mesh(path: &Path, o: MeshTableOptions) -> crate::Result<()> {
-    let body = mesh::load(path)?;
-    let (z, t) = if o.report_grid {
-        tables::report_axes()
-    } else {
-        let rb = (body.bounding_radius() * 1000.0).ceil() / 1000.0;
-        (
-            hydrosim::table::GridAxis::new(-rb, rb, 0.001),
-            hydrosim::table::GridAxis::new(-90.0, 90.0, 1.0),
-        )
-    };
-    let heel = match o.heel_deg.as_deref() {
+/// The heel axis of a mesh table from `--heel-deg START END STEP` (upright when absent),
+/// refused past [`MAX_MESH_POSES`] with `depth_pitch` depth-and-pitch poses per heel.
+fn heel_axis(
+    heel_deg: Option<&[f64]>,
+    path: &Path,
+    depth_pitch: usize,
+) -> crate::Result<hydrosim::table::GridAxis> {
+    let heel = match heel_deg {
         None => mesh::table::upright(),
         Some(&[a, b, step]) if step > 0.0 && b >= a && a.is_finite() && b.is_finite() => {
             hydrosim::table::GridAxis::new(a, b, step)
@@ -111,6 +109,34 @@ pub(super) fn buoyancy_mesh(path: &Path, o: MeshTableOptions) -> crate::Result<(
             ))
         }
     };
+    let poses = depth_pitch as f64 * heel.n as f64;
+    if poses > MAX_MESH_POSES {
+        return Err(crate::Error::invalid(
+            path,
+            None,
+            format!(
+                "the table has {} depths x pitches and {} heels = {poses:.3e} poses, beyond the cap of {MAX_MESH_POSES:.1e} (about 1 GB of table): use a coarser --heel-deg step",
+                depth_pitch, heel.n
+            ),
+        ));
+    }
+    Ok(heel)
+}
+
+/// `hydrofit buoyancy --stl`: check the mesh, sweep the table, write it (and the upright
+/// slice for the simulator).
+pub(super) fn buoyancy_mesh(path: &Path, o: MeshTableOptions) -> crate::Result<()> {
+    let body = mesh::load(path)?;
+    let (z, t) = if o.report_grid {
+        tables::report_axes()
+    } else {
+        let rb = (body.bounding_radius() * 1000.0).ceil() / 1000.0;
+        (
+            hydrosim::table::GridAxis::new(-rb, rb, 0.001),
+            hydrosim::table::GridAxis::new(-90.0, 90.0, 1.0),
+        )
+    };
+    let heel = heel_axis(o.heel_deg.as_deref(), path, z.n * t.n)?;
     let threads = o.threads.unwrap_or_else(|| {
         std::thread::available_parallelism()
             .map(|n| n.get())

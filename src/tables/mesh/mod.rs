@@ -54,6 +54,11 @@ impl MeshBody {
     }
 }
 
+/// The farthest a mesh vertex may be from CO, m: the largest ships are under 460 m long
+/// (under 250 m from their centre), so a mesh beyond this is in other units (an export in
+/// millimetres is 1000 times too large: the report's robot reaches 604 m).
+pub const MAX_MESH_RADIUS_M: f64 = 500.0;
+
 /// Read an STL file and check its mesh. A broken mesh is refused with the file, the first
 /// bad facet and, in an ASCII file, its line.
 pub fn load(path: &std::path::Path) -> crate::Result<MeshBody> {
@@ -61,6 +66,16 @@ pub fn load(path: &std::path::Path) -> crate::Result<MeshBody> {
     crate::io::note_input(path);
     let facets = super::stl::parse(&bytes, path)?;
     let mesh = Mesh::from_triangles(&facets.tris);
+    let size = mesh.bounding_radius();
+    if size.is_nan() || size > MAX_MESH_RADIUS_M {
+        return Err(crate::Error::invalid(
+            path,
+            None,
+            format!(
+                "the mesh reaches {size:.4e} m from CO: expected a body frame in metres within {MAX_MESH_RADIUS_M} m (exported in millimetres? scale by 0.001)"
+            ),
+        ));
+    }
     MeshBody::new(
         mesh,
         &path.display().to_string(),
