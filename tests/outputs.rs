@@ -214,25 +214,48 @@ fn a_fit_whose_plots_cannot_be_written_leaves_no_coefficient_file_and_no_report(
 
 #[test]
 fn a_name_cannot_put_a_default_output_outside_the_reports_folder() {
-    // A hull named "../../escape" tabulated with the default output path: the file lands in
-    // reports/tables/ under a sanitised name, and nothing appears outside reports/.
+    // A hull named "a/../../../../escape-hydrofit-test" tabulated with the default output
+    // path: taken as a path, `reports/tables/buoyancy-<name>.json` would land beside the
+    // test's folder. Sanitised, every new file is a plain `buoyancy-*` file directly in
+    // reports/tables/, and nothing appears outside the folder.
     let dir = inputs();
     crate::write(
         dir.path(),
         "evil.toml",
-        "name = \"../../escape\"\n[[piece]]\nkind = \"cylinder\"\nx0 = -0.6\nx1 = 0.6\nr = 0.06875\n",
+        "name = \"a/../../../../escape-hydrofit-test\"\n[[piece]]\nkind = \"cylinder\"\nx0 = -0.6\nx1 = 0.6\nr = 0.06875\n",
     );
+    let outside = ["json", "csv"].map(|x| {
+        let p = dir
+            .path()
+            .parent()
+            .unwrap()
+            .join(format!("escape-hydrofit-test.{x}"));
+        let _ = std::fs::remove_file(&p);
+        p
+    });
     let before = snapshot(dir.path());
     let o = run(dir.path(), &["buoyancy", "--hull", "evil.toml"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let escaped = outside.iter().any(|p| p.exists());
+    outside.iter().for_each(|p| {
+        let _ = std::fs::remove_file(p);
+    });
+    assert!(!escaped, "the default output left the folder");
     let after = snapshot(dir.path());
     let new: Vec<&PathBuf> = after.keys().filter(|k| !before.contains_key(*k)).collect();
-    assert!(!new.is_empty());
+    assert!(new
+        .iter()
+        .any(|p| p.extension().is_some_and(|x| x == "json")));
     for p in new {
-        assert!(p.starts_with("reports/tables"), "{}", p.display());
-        assert!(!p.to_string_lossy().contains('/') || p.components().count() == 3);
+        assert_eq!(
+            p.parent(),
+            Some(Path::new("reports/tables")),
+            "{}",
+            p.display()
+        );
+        let name = p.file_name().unwrap().to_string_lossy();
+        assert!(name.starts_with("buoyancy-"), "{name}");
     }
-    assert!(!dir.path().parent().unwrap().join("escape.json").exists());
 }
 
 #[test]
