@@ -15,7 +15,7 @@
 //! than `min_points` (and more than the terms plus one) points would remain, and at least 4.
 
 use super::inference::nested_p;
-use super::{quadratic_form, Estimate};
+use super::{dot, quadratic_form, variance_scale, Estimate};
 use crate::fit::config::FitConfig;
 use crate::stats as dist;
 
@@ -35,16 +35,12 @@ pub struct LeftOut {
 impl LeftOut {
     /// The prediction at the design row `x`.
     pub fn predict(&self, x: &[f64]) -> f64 {
-        x.iter().zip(&self.beta).map(|(a, b)| a * b).sum()
+        dot(x, &self.beta)
     }
 
     /// `chi2 / dof` (NaN without degrees of freedom).
     pub fn scale(&self) -> f64 {
-        if self.dof == 0 {
-            f64::NAN
-        } else {
-            self.chi2 / self.dof as f64
-        }
+        variance_scale(self.chi2, self.dof)
     }
 }
 

@@ -296,11 +296,7 @@ impl Estimate {
 
     /// The residual variance scale `chi2 / dof` (NaN without degrees of freedom).
     pub fn scale(&self) -> f64 {
-        if self.dof == 0 {
-            f64::NAN
-        } else {
-            self.chi2 / self.dof as f64
-        }
+        variance_scale(self.chi2, self.dof)
     }
 
     /// The covariance of `beta`: `(X' V^-1 X)^-1` for a known `V`, else times
@@ -318,7 +314,7 @@ impl Estimate {
 
     /// The prediction at the design row `x`.
     pub fn predict(&self, x: &[f64]) -> f64 {
-        x.iter().zip(&self.beta).map(|(a, b)| a * b).sum()
+        dot(x, &self.beta)
     }
 
     /// The fitted values of the points.
@@ -361,6 +357,20 @@ impl Estimate {
             }
         }
         (beta, cov)
+    }
+}
+
+/// `x . beta`: the prediction of a design row.
+pub fn dot(x: &[f64], beta: &[f64]) -> f64 {
+    x.iter().zip(beta).map(|(a, b)| a * b).sum()
+}
+
+/// The residual variance scale `chi2 / dof` (NaN without degrees of freedom).
+pub fn variance_scale(chi2: f64, dof: usize) -> f64 {
+    if dof == 0 {
+        f64::NAN
+    } else {
+        chi2 / dof as f64
     }
 }
 
