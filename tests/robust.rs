@@ -44,10 +44,14 @@ fn realistic_batches_keep_good_runs_find_every_outlier_and_stay_calibrated() {
             .collect();
         assert_eq!(drifting.len(), 2);
         for r in &drifting {
+            // A force report printed once cannot show its drift: it is used, unchecked,
+            // with the tolerance as its bound, and the leave-one-out test is its check.
+            let sample = b.samples.iter().find(|s| s.case.file == r.file).unwrap();
             assert!(
-                !used.contains(&r.file),
-                "seed {seed}: drifting {} used",
-                r.file
+                !used.contains(&r.file) || sample.status == Status::Unchecked,
+                "seed {seed}: drifting {} used ({})",
+                r.file,
+                sample.status.name()
             );
         }
         let others = truth.runs.len() - drifting.len();
@@ -106,6 +110,42 @@ fn realistic_batches_keep_good_runs_find_every_outlier_and_stay_calibrated() {
     }
     assert_calibrated(&z_true, "realistic, true se");
     assert_calibrated(&z_own, "realistic, own se");
+}
+
+#[test]
+fn a_batch_whose_every_fourth_run_is_a_single_print_force_report_uses_them_and_stays_calibrated() {
+    // `report forces` once at the end of a run is the most common export: its value is exact
+    // to its printed digits but nothing checks its convergence. Used by default with the
+    // tolerance as a uniform bound, 30 of the 120 runs are such prints here.
+    let mut z_own = Vec::new();
+    for seed in [7, 41] {
+        let mut opts = SynthOptions::realistic(seed);
+        opts.realism.as_mut().unwrap().single_print_every = 4;
+        let (_dir, b, truth) = realistic(&opts);
+        let unchecked = b.with_status(Status::Unchecked).count();
+        assert!(unchecked >= 29, "seed {seed}: {unchecked} unchecked runs");
+        let (f, summary) = fit::fit_batch(&b).unwrap();
+        let used = fitted_runs(&f);
+        let others: Vec<_> = truth
+            .runs
+            .iter()
+            .filter(|r| r.history.as_deref() != Some("drifts"))
+            .collect();
+        let kept = others.iter().filter(|r| used.contains(&r.file)).count();
+        eprintln!(
+            "seed {seed}: {unchecked} single prints; {kept} of the {} runs that do not drift used",
+            others.len()
+        );
+        assert!(kept >= 110, "seed {seed}: only {kept} used");
+        assert!(summary
+            .used_unconfirmed
+            .iter()
+            .any(|r| r.ends_with("(unchecked)")));
+        let a = agreement(&f, &truth);
+        eprintln!("seed {seed}: diagonal Q error {:.4}", a.diag_q);
+        z_own.extend(a.z_own);
+    }
+    assert_calibrated(&z_own, "every fourth run a single print, own se");
 }
 
 /// A realistic batch without injected outliers or drifting runs, to place one outlier in.

@@ -201,8 +201,17 @@ pub struct ConvergenceConfig {
     pub exclude_non_converged: bool,
     /// Whether runs whose convergence cannot be checked (a force report with fewer prints
     /// than `force_report_prints`) are fitted, with the tolerance as a uniform bound on their
-    /// error (default false: a value whose uncertainty is unknown is not used).
+    /// error (default true: the fit's leave-one-out test is their check; false leaves them
+    /// out).
     pub use_unchecked: bool,
+    /// Whether runs that oscillate about a well-defined mean (no significant drift) with an
+    /// uncertainty above `tolerance` are fitted with that uncertainty (default true): with
+    /// rule `mser`, a history without significant drift; for force-report prints, whose
+    /// half-range and drift are within `max_uncertainty`, with (half-range + drift) / sqrt(3).
+    pub use_uncertain: bool,
+    /// The largest uncertainty, relative to the run's scale, with which a run still carries
+    /// information (default 0.05): beyond it the run is not converged.
+    pub max_uncertainty: f64,
     /// How the steady window is chosen and a run judged (default `mser`: MSER-5 window, used
     /// when the value's uncertainty is within `tolerance` of the run's scale and it has no
     /// significant drift beyond it; `fixed-window`: the last `window_fraction`, used when
@@ -223,7 +232,9 @@ impl Default for ConvergenceConfig {
             skip_initial: true,
             force_report_prints: 3,
             exclude_non_converged: true,
-            use_unchecked: false,
+            use_unchecked: true,
+            use_uncertain: true,
+            max_uncertainty: 0.05,
             rule: WindowRule::Mser,
             trend_alpha: 0.001,
         }
@@ -316,6 +327,12 @@ impl BatchConfig {
             return bad(format!(
                 "convergence.tolerance must be positive, found {}",
                 c.tolerance
+            ));
+        }
+        if !(c.max_uncertainty.is_finite() && c.max_uncertainty >= c.tolerance) {
+            return bad(format!(
+                "convergence.max_uncertainty must be at least the tolerance ({}), found {}",
+                c.tolerance, c.max_uncertainty
             ));
         }
         let f = &self.fit;

@@ -52,8 +52,10 @@ struct Verdict {
     note: Option<String>,
 }
 
-/// Judge a run: with the `mser` rule, used when every component's uncertainty is within
-/// the tolerance of the run's scale and none drifts significantly beyond it; with
+/// Judge a run: with the `mser` rule, converged when every component's uncertainty is
+/// within the tolerance of the run's scale and none drifts significantly beyond it,
+/// uncertain when a component's uncertainty is above the tolerance but within
+/// `max_uncertainty` without drift (with `use_uncertain`); with
 /// `fixed-window` (and always for force-report prints), when half-range and drift are
 /// within the tolerance.
 /// `z_trend` is the two-sided critical value of the trend test at `trend_alpha`, computed
@@ -90,6 +92,7 @@ fn judge(
         note: None,
     };
     let mut worst: Option<Worst> = None;
+    let mut uncertain: Option<Worst> = None;
     for (c, s) in stats.iter().enumerate() {
         let Some(s) = s else { continue };
         let scale = [f_scale, m_scale][ForceComponent::ALL[c].kind().index()];
@@ -101,33 +104,74 @@ fn judge(
         v.rel_half_range = v.rel_half_range.max(hr);
         v.rel_drift = v.rel_drift.max(dr);
         v.rel_uncertainty = v.rel_uncertainty.max(ur);
-        let excess = match rule {
-            WindowRule::FixedWindow => hr.max(dr),
-            WindowRule::Mser => {
-                let drifting = s.trend_t.abs() > z_trend && dr > conv.tolerance;
-                if drifting {
-                    dr.max(ur)
-                } else {
-                    ur
-                }
-            }
+        let (excess, limit) = excess_and_limit(s, [hr, dr, ur], rule, values, conv, z_trend);
+        if excess > conv.tolerance && excess <= limit && v.status == Status::Converged {
+            v.status = Status::Uncertain;
+        }
+        let this = Worst {
+            excess,
+            component: c,
+            half_range: hr,
+            drift: dr,
+            uncertainty: ur,
+            stats: *s,
         };
-        if excess > conv.tolerance && worst.is_none_or(|w| excess > w.excess) {
-            worst = Some(Worst {
-                excess,
-                component: c,
-                half_range: hr,
-                drift: dr,
-                uncertainty: ur,
-                stats: *s,
-            });
+        let slot = if excess <= limit {
+            &mut uncertain
+        } else {
+            &mut worst
+        };
+        if excess > conv.tolerance && slot.is_none_or(|w| excess > w.excess) {
+            *slot = Some(this);
         }
     }
     if let Some(w) = worst {
         v.status = Status::NotConverged;
         v.note = Some(w.note(rule, conv.tolerance));
+    } else if let Some(w) = uncertain {
+        v.note = Some(format!(
+            "{}; used with its uncertainty (oscillates about its mean without drift, within max_uncertainty {:.2} %)",
+            w.note(rule, conv.tolerance),
+            100.0 * conv.max_uncertainty
+        ));
     }
     v
+}
+
+/// How far beyond the tolerance a component is (`rel` = its half-range, drift and
+/// uncertainty relative to the run's scale), and the limit beyond which that makes the run
+/// worthless (drift, or an uncertainty beyond `max_uncertainty`) rather than uncertain.
+fn excess_and_limit(
+    s: &WindowStats,
+    [hr, dr, ur]: [f64; 3],
+    rule: WindowRule,
+    values: Values,
+    conv: &super::config::ConvergenceConfig,
+    z_trend: f64,
+) -> (f64, f64) {
+    match rule {
+        // Prints that vary within `max_uncertainty` without a significant trend (prints on
+        // a line, as a drifting run leaves them, have a large trend t) are used with the
+        // prints' range as their bound.
+        WindowRule::FixedWindow
+            if values == Values::Prints
+                && conv.use_uncertain
+                && !(s.trend_t.abs() > z_trend && dr > conv.tolerance) =>
+        {
+            (hr.max(dr), conv.max_uncertainty)
+        }
+        WindowRule::FixedWindow => (hr.max(dr), conv.tolerance),
+        WindowRule::Mser => {
+            let drifting = s.trend_t.abs() > z_trend && dr > conv.tolerance;
+            if drifting {
+                (dr.max(ur), conv.tolerance)
+            } else if conv.use_uncertain {
+                (ur, conv.max_uncertainty)
+            } else {
+                (ur, conv.tolerance)
+            }
+        }
+    }
 }
 
 /// The component furthest beyond the tolerance, its relative half-range, drift and
@@ -293,6 +337,15 @@ fn status_of(
             "only {n} print(s), {} needed to check convergence; uncertainty taken as the tolerance / sqrt(3)",
             conv.force_report_prints
         ));
+    } else if values == Values::Prints && status == Status::Uncertain {
+        // The last print is somewhere within the prints' half-range and drift of the
+        // converged value: a uniform bound, standard uncertainty (half-range + drift) / sqrt(3).
+        for s in stats.iter_mut().flatten() {
+            s.uncertainty = s
+                .uncertainty
+                .max((s.half_range + s.drift.abs()) / 3f64.sqrt());
+        }
+        notes.push("uncertainty taken as (half-range + drift) of the prints / sqrt(3)".to_string());
     } else if values == Values::History && n < conv.min_samples {
         status = Status::NotConverged;
         notes.push(format!(
@@ -316,7 +369,10 @@ pub(super) fn extract(
     let (format, inputs, h) = read_run(dir, &case, cfg, index)?;
     let (mut stats, raw, values) = windows(&h, needed_cfd(cfg, frame), cfg, &path)?;
     let verdict = judge(&stats, values, cfg, z_trend);
-    if values == Values::Prints {
+    // Prints that oscillate beyond the tolerance are bounded per component by their own
+    // range (`status_of`): pooling one component's oscillation into the others would bury
+    // their values.
+    if values == Values::Prints && verdict.status == Status::Converged {
         pool_print_spread(&mut stats, verdict.f_scale, verdict.m_scale);
     }
     let mut notes = h.notes;

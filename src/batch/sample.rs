@@ -40,18 +40,25 @@ pub enum Status {
     /// Used: every component's value is known to within the tolerance (rule `mser`) or
     /// steady over the window (rule `fixed-window`).
     Converged,
-    /// Only a final value (fewer force-report prints than needed): not assessed.
+    /// Only a final value (fewer force-report prints than needed): not assessed; fitted
+    /// (by default) with the tolerance as a uniform bound on its error, and checked by the
+    /// fit's leave-one-out test.
     Unchecked,
+    /// Oscillates about a well-defined mean (no significant drift) with an uncertainty
+    /// above the tolerance but within `max_uncertainty` (rule `mser`): fitted (by default)
+    /// with that uncertainty, so that its weight falls as it should.
+    Uncertain,
     /// A component drifts or oscillates beyond tolerance, or the history is too short.
     NotConverged,
 }
 
 impl Status {
-    /// `converged`, `unchecked` or `not_converged`.
+    /// `converged`, `unchecked`, `uncertain` or `not_converged`.
     pub fn name(self) -> &'static str {
         match self {
             Status::Converged => "converged",
             Status::Unchecked => "unchecked",
+            Status::Uncertain => "uncertain",
             Status::NotConverged => "not_converged",
         }
     }

@@ -40,22 +40,21 @@ pub fn summary(b: &Batch) -> String {
     }
     let conv = b.with_status(Status::Converged).count();
     let unch = b.with_status(Status::Unchecked).count();
+    let unc = b.with_status(Status::Uncertain).count();
     let bad = b.with_status(Status::NotConverged).count();
+    let fitted = |used: bool| if used { "fitted" } else { "not fitted" };
     let _ = writeln!(
         s,
-        "convergence: {conv} converged, {unch} unchecked (final value only{}), {bad} not converged{}",
-        if b.config.convergence.use_unchecked {
-            ""
-        } else {
-            "; not fitted"
-        },
+        "convergence: {conv} converged, {unch} unchecked (final value only; {}), {unc} uncertain (oscillating beyond the tolerance without drift; {}), {bad} not converged{}",
+        fitted(b.config.convergence.use_unchecked),
+        fitted(b.config.convergence.use_uncertain),
         if bad > 0 && b.config.convergence.exclude_non_converged {
             " (excluded from fits)"
         } else {
             ""
         }
     );
-    for st in [Status::NotConverged, Status::Unchecked] {
+    for st in [Status::NotConverged, Status::Uncertain, Status::Unchecked] {
         for x in b.with_status(st) {
             let _ = writeln!(
                 s,
@@ -129,6 +128,9 @@ fn fit(b: &Batch, coef: &Path, report_dir: &Path, plots: Option<&Path>) -> crate
     }
     for m in &sum.excluded {
         notes.push(format!("excluded: {m}"));
+    }
+    for m in &sum.used_unconfirmed {
+        notes.push(format!("used, convergence not confirmed: {m}"));
     }
     let md = crate::fit::report::markdown(&file, &notes);
     let report = report_dir.join("fit-report.md");

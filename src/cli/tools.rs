@@ -117,11 +117,20 @@ pub(super) fn added_mass(
 
 /// `hydrofit synth`: the example batch (or a realistic campaign) with the noise scaled.
 fn synth(a: &SynthArgs) -> crate::Result<()> {
-    let d = if a.realistic {
+    let mut d = if a.realistic {
         SynthOptions::realistic(a.seed)
     } else {
         SynthOptions::default()
     };
+    if let Some(r) = d.realism.as_mut() {
+        r.single_print_every = a.single_print_every;
+    } else if a.single_print_every > 0 {
+        return Err(crate::Error::invalid(
+            &a.out_dir,
+            None,
+            "--single-print-every needs --realistic (the example's formats are fixed)",
+        ));
+    }
     let opts = SynthOptions {
         seed: a.seed,
         noise_rel: d.noise_rel * a.noise_scale,
@@ -236,6 +245,10 @@ pub struct SynthArgs {
     /// one with an outlier; their truth is in ground_truth.json's `derivatives`.
     #[arg(long)]
     pub manoeuvring: bool,
+    /// With --realistic: every N-th run (manifest order) is a force report printed once at
+    /// the end, as `report forces` writes it (0: none).
+    #[arg(long, default_value_t = 0)]
+    pub single_print_every: usize,
     /// Write into a folder that already holds files (they may be replaced).
     #[arg(long)]
     pub force: bool,

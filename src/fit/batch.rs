@@ -22,6 +22,9 @@ pub struct FitSummary {
     pub borrowed: Vec<String>,
     /// Runs left out (not converged).
     pub excluded: Vec<String>,
+    /// Runs fitted whose convergence was not confirmed (status `unchecked` or `uncertain`),
+    /// with their status: the fit's leave-one-out test is their check.
+    pub used_unconfirmed: Vec<String>,
 }
 
 /// The key of a set: rudder angle (micro-degrees, for exact comparison), velocity axis and
@@ -74,23 +77,32 @@ struct Pass {
 }
 
 /// Whether the fits leave a run out for its convergence status (`[convergence]`
-/// `exclude_non_converged`, `use_unchecked`).
+/// `exclude_non_converged`, `use_unchecked`, `use_uncertain`).
 pub fn left_out(batch: &Batch, s: &Sample) -> bool {
     let conv = &batch.config.convergence;
     match s.status {
         Status::Converged => false,
         Status::NotConverged => conv.exclude_non_converged,
         Status::Unchecked => !conv.use_unchecked,
+        Status::Uncertain => !conv.use_uncertain,
     }
 }
 
-/// Group the usable samples of a batch by set; the excluded runs go to `excluded`.
-pub fn group(batch: &Batch, excluded: &mut Vec<String>) -> Result<Groups> {
+/// Group the usable samples of a batch by set; the excluded runs go to `summary.excluded`,
+/// the used ones whose convergence is not confirmed to `summary.used_unconfirmed`.
+pub fn group(batch: &Batch, summary: &mut FitSummary) -> Result<Groups> {
     let mut groups: Groups = BTreeMap::new();
     for s in &batch.samples {
         if left_out(batch, s) {
-            excluded.push(format!("{} ({})", s.case.file, s.status.name()));
+            summary
+                .excluded
+                .push(format!("{} ({})", s.case.file, s.status.name()));
             continue;
+        }
+        if s.status != Status::Converged {
+            summary
+                .used_unconfirmed
+                .push(format!("{} ({})", s.case.file, s.status.name()));
         }
         if s.case.motion.is_combined() {
             // Fitted into manoeuvring derivatives against these sets (`fit::manoeuvring`).
@@ -312,7 +324,7 @@ pub struct BatchFit {
 pub fn fit_groups(batch: &Batch) -> Result<BatchFit> {
     let cfg = &batch.config.fit;
     let mut summary = FitSummary::default();
-    let groups = group(batch, &mut summary.excluded)?;
+    let groups = group(batch, &mut summary)?;
     let plan = Plan {
         cfg,
         zero: &cfg.zero,

@@ -18,6 +18,9 @@ pub(super) enum History {
     /// Stopped while an oscillation of this relative amplitude (at the end) and period
     /// (iterations) is still decaying.
     Unsettled { amplitude: f64, period: f64 },
+    /// An oscillation of this relative amplitude and period (iterations) that does not
+    /// decay: a periodic wake shedding the steady solver never damps out.
+    Persistent { amplitude: f64, period: f64 },
 }
 
 impl History {
@@ -26,6 +29,7 @@ impl History {
         match self {
             History::Settles => "settles",
             History::Unsettled { .. } => "unsettled",
+            History::Persistent { .. } => "persistent",
             History::Drifts => "drifts",
             History::Oscillates => "oscillates",
         }
@@ -81,6 +85,11 @@ pub(super) fn history(
                             * grow
                             * (target[c].abs() + 0.01 * scale)
                             * (std::f64::consts::TAU * kf / period + phase + 1.3 * c as f64).sin()
+                    }
+                    History::Persistent { amplitude, period } => {
+                        y += amplitude
+                            * (target[c].abs() + 0.01 * scale)
+                            * (std::f64::consts::TAU * kf / period + phase + 0.7 * c as f64).sin()
                     }
                 }
                 y

@@ -160,6 +160,11 @@ fn run_quirks(key: &RunKey, idx: usize, plan: Option<&RealismPlan>) -> (Quirks, 
     };
     q.history = p.history[idx];
     q.outlier = None;
+    if p.single_print[idx] {
+        q.format = quirks::Format::ForceReport;
+        q.single_print = true;
+        q.layout = None;
+    }
     let note = p.outlier[idx].map(|(c, kind)| {
         let name = hydrosim::frame::FORCE_NAMES[c];
         q.outlier = Some(Outlier {

@@ -42,6 +42,17 @@ pub struct Realism {
     pub unsettled_amplitude: f64,
     /// Runs that drift (10 % of the scale across the history).
     pub drifting: usize,
+    /// Runs whose oscillation does not decay: `persistent_amplitude` of each component's
+    /// value (plus 1 % of the run's scale), period 100 to 250 iterations.
+    #[serde(default)]
+    pub persistent: usize,
+    /// Amplitude of the persistent oscillations, relative.
+    #[serde(default)]
+    pub persistent_amplitude: f64,
+    /// Every this many runs (manifest order; 0: none) the run is written as a force report
+    /// printed once at the end (`report forces`), the most common export.
+    #[serde(default)]
+    pub single_print_every: usize,
     /// Outliers on cross terms whose true value is 0: `zero_outlier_size` added with a
     /// random sign.
     pub zero_term_outliers: usize,
@@ -56,12 +67,17 @@ pub struct Realism {
 impl Realism {
     /// A realistic campaign: a third of the runs unsettled at 1 %, 2 drifting runs, 9
     /// outliers of which 5 on true-zero terms (0.1 N / 0.05 N m, about 25 times the noise
-    /// floor, plus 0.3 % of the run's scale).
+    /// floor, plus 0.3 % of the run's scale). Persistent oscillations are off (`persistent`
+    /// 0; 2 % when set): the batch-means uncertainty of a window holding only a few slow
+    /// periods is too small for them (see ARCHITECTURE.md, known limits).
     pub fn campaign() -> Self {
         Realism {
             unsettled_fraction: 1.0 / 3.0,
             unsettled_amplitude: 0.01,
             drifting: 2,
+            persistent: 0,
+            persistent_amplitude: 0.02,
+            single_print_every: 0,
             zero_term_outliers: 5,
             zero_outlier_size: 0.1,
             other_outliers: 4,

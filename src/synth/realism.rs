@@ -11,6 +11,8 @@ pub(super) struct RealismPlan {
     pub history: Vec<History>,
     pub outlier: Vec<Option<(usize, OutlierKind)>>,
     pub column_order: Vec<[usize; 6]>,
+    /// Whether the run is written as a single-print force report.
+    pub single_print: Vec<bool>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -46,8 +48,14 @@ pub(super) fn plan_realism(
     for i in choose(&mut rng, &mut pool, r.drifting) {
         history[i] = History::Drifts;
     }
-    let unsettled = (r.unsettled_fraction * n as f64).round() as usize;
     let mut settled_pool = pool.clone();
+    for i in choose(&mut rng, &mut settled_pool, r.persistent) {
+        history[i] = History::Persistent {
+            amplitude: r.persistent_amplitude,
+            period: 100.0 + 150.0 * rng.uniform(),
+        };
+    }
+    let unsettled = (r.unsettled_fraction * n as f64).round() as usize;
     for i in choose(&mut rng, &mut settled_pool, unsettled) {
         history[i] = History::Unsettled {
             amplitude: r.unsettled_amplitude,
@@ -65,10 +73,14 @@ pub(super) fn plan_realism(
             order
         })
         .collect();
+    let single_print = (0..n)
+        .map(|i| r.single_print_every > 0 && i % r.single_print_every == r.single_print_every - 1)
+        .collect();
     RealismPlan {
         history,
         outlier,
         column_order,
+        single_print,
     }
 }
 

@@ -21,7 +21,7 @@ pub fn trend(xs: &[f64], ys: &[f64]) -> (f64, f64) {
     }
     let slope = if sxx > 0.0 { sxy / sxx } else { 0.0 };
     let drift = slope * (xs[n - 1] - xs[0]);
-    if n <= 3 || sxx <= 0.0 {
+    if n < 3 || sxx <= 0.0 {
         return (drift, 0.0);
     }
     let resid: Vec<f64> = xs
@@ -30,7 +30,13 @@ pub fn trend(xs: &[f64], ys: &[f64]) -> (f64, f64) {
         .map(|(&a, &b)| b - mean - slope * (a - xm))
         .collect();
     let s2 = resid.iter().map(|r| r * r).sum::<f64>() / (nf - 2.0);
-    let inflate = nf / effective_samples(&resid);
+    // Three points (a force report's prints) leave one residual degree of freedom: no
+    // autocorrelation can be estimated, and prints on a line give a large t.
+    let inflate = if n > 3 {
+        nf / effective_samples(&resid)
+    } else {
+        1.0
+    };
     let se_slope = (s2 * inflate / sxx).sqrt();
     let t = if se_slope > 0.0 {
         slope / se_slope

@@ -190,8 +190,51 @@ fn candidate(
     best.map(|b| b.1)
 }
 
+/// The test of the candidate at `a` (position in the fit's points): its drop with the
+/// reason when its `t` exceeds the Bonferroni critical value for a series of `n` points and
+/// its deviation is more than `outlier_min_deviation` of the prediction.
+fn tested_drop(
+    (index, t, deviation, prediction): (usize, f64, f64, f64),
+    n: usize,
+    terms: usize,
+    known: Option<KnownModel>,
+    cfg: &FitConfig,
+) -> Option<Dropped> {
+    let (family, dof, what) = match known {
+        Some(m) => (m.family.max(n), m.dof, "deviation / its standard deviation"),
+        None => (
+            n,
+            n.saturating_sub(1 + terms),
+            "externally studentised residual",
+        ),
+    };
+    let crit = dist::t_critical(cfg.outlier_alpha / family as f64, dof as f64);
+    let rel = if prediction != 0.0 {
+        deviation.abs() / prediction.abs()
+    } else {
+        f64::INFINITY
+    };
+    if !(t.abs() > crit && rel > cfg.outlier_min_deviation) {
+        return None;
+    }
+    Some(Dropped {
+        index,
+        t,
+        prediction,
+        rel_deviation: rel,
+        reason: format!(
+            "{what} {:.1} > {crit:.1} (t, {dof} dof, Bonferroni alpha {} over {family} points) and {:.1} % off the other points' prediction (> {:.1} %)",
+            t.abs(),
+            cfg.outlier_alpha,
+            100.0 * rel,
+            100.0 * cfg.outlier_min_deviation
+        ),
+    })
+}
+
 /// Drop outliers from `series` by repeated leave-one-out; the indices kept and the drops,
-/// each with its reason.
+/// each with its reason. With a known noise model, when two or more points were dropped,
+/// the drops are checked against masking ([`unmasked`]).
 pub fn reject(
     series: &impl Series,
     cfg: &FitConfig,
@@ -209,33 +252,107 @@ pub fn reject(
         else {
             break;
         };
-        let (family, dof, what) = match known {
-            Some(m) => (m.family.max(n), m.dof, "deviation / its standard deviation"),
-            None => (n, n - 1 - terms, "externally studentised residual"),
-        };
-        let crit = dist::t_critical(cfg.outlier_alpha / family as f64, dof as f64);
-        let rel = if prediction != 0.0 {
-            deviation.abs() / prediction.abs()
-        } else {
-            f64::INFINITY
-        };
-        if !(t.abs() > crit && rel > cfg.outlier_min_deviation) {
+        let Some(d) = tested_drop((active[a], t, deviation, prediction), n, terms, known, cfg)
+        else {
             break;
-        }
-        dropped.push(Dropped {
-            index: active[a],
-            t,
-            prediction,
-            rel_deviation: rel,
-            reason: format!(
-                "{what} {:.1} > {crit:.1} (t, {dof} dof, Bonferroni alpha {} over {family} points) and {:.1} % off the other points' prediction (> {:.1} %)",
-                t.abs(),
-                cfg.outlier_alpha,
-                100.0 * rel,
-                100.0 * cfg.outlier_min_deviation
-            ),
-        });
+        };
+        dropped.push(d);
         active.remove(a);
     }
+    if dropped.len() >= 2 && known.is_some() {
+        if let Some(better) = unmasked(series, cfg, known, terms, &active) {
+            return better;
+        }
+    }
     (active, dropped)
+}
+
+/// The most subsets [`unmasked`] fits.
+const MAX_SUBSETS: usize = 2000;
+
+/// Masking: when several points of a short series are off, the sequential test can drop
+/// clean points and keep the outliers that outvote them (two outliers of five), leaving an
+/// inconsistent series. Then, among every way of dropping the same number of points, the one
+/// whose remaining points fit best (least chi-square under the known noise model) is taken,
+/// provided they are consistent (at `consistency_alpha`) and each point it drops passes the
+/// outlier test against the fit of the others; `None` when the sequential drops
+/// are that choice (`current`, the points they keep), or when there are too many subsets to
+/// try.
+fn unmasked(
+    series: &impl Series,
+    cfg: &FitConfig,
+    known: Option<KnownModel>,
+    terms: usize,
+    current: &[usize],
+) -> Option<(Vec<usize>, Vec<Dropped>)> {
+    let n = series.len();
+    let k = n - current.len();
+    // Only drops that leave an inconsistent series suggest masking: a consistent remainder
+    // is kept (the least chi-square alone would favour subsets of imprecise points).
+    let now = series.fit(current)?;
+    if now.dof == 0 || dist::chi2_upper_p(now.chi2, now.dof as f64) >= cfg.consistency_alpha {
+        return None;
+    }
+    let subsets = (0..k).fold(1usize, |c, i| c.saturating_mul(n - i) / (i + 1));
+    if subsets > MAX_SUBSETS {
+        return None;
+    }
+    let mut best: Option<(f64, Vec<usize>)> = None;
+    let mut out = vec![0usize; k];
+    combinations(n, k, 0, 0, &mut out, &mut |drop| {
+        let kept: Vec<usize> = (0..n).filter(|i| !drop.contains(i)).collect();
+        if let Some(est) = series.fit(&kept) {
+            if best.as_ref().is_none_or(|b| est.chi2 < b.0) {
+                best = Some((est.chi2, kept));
+            }
+        }
+    });
+    let (chi2, kept) = best?;
+    let dof = kept.len().saturating_sub(terms);
+    if kept == current || dist::chi2_upper_p(chi2, dof as f64) < cfg.consistency_alpha {
+        return None;
+    }
+    let mut drops = Vec::new();
+    for d in (0..n).filter(|i| !kept.contains(i)) {
+        let mut with = kept.clone();
+        with.push(d);
+        with.sort_unstable();
+        let a = with.iter().position(|&i| i == d)?;
+        let est = series.fit(&with)?;
+        let left = est.leave_out(a)?;
+        let x = est.row(a);
+        let fitted = left.predict(x);
+        let prediction = series.offset(d) + fitted;
+        let deviation = est.value(a) - fitted;
+        let variance = series.own_variance(d, prediction)
+            + est.cov.shared_variance(a)
+            + quadratic_form(&left.xtvx_inv, x);
+        let t = standardised(deviation, variance);
+        let mut dropped = tested_drop((d, t, deviation, prediction), n, terms, known, cfg)?;
+        dropped.reason.push_str(&format!(
+            "; the best-fitting {} of the {n} points",
+            kept.len()
+        ));
+        drops.push(dropped);
+    }
+    Some((kept, drops))
+}
+
+/// Call `f` with every increasing choice of `out.len()` indices of `0..n`.
+fn combinations(
+    n: usize,
+    k: usize,
+    from: usize,
+    depth: usize,
+    out: &mut Vec<usize>,
+    f: &mut impl FnMut(&[usize]),
+) {
+    if depth == k {
+        f(out);
+        return;
+    }
+    for i in from..n {
+        out[depth] = i;
+        combinations(n, k, i + 1, depth + 1, out, f);
+    }
 }
