@@ -2,6 +2,7 @@
 
 mod architecture;
 mod batch;
+mod captive;
 mod cli;
 mod fit;
 mod manoeuvring;

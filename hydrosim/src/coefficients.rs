@@ -15,6 +15,8 @@
 pub mod added_mass;
 mod json;
 pub mod manoeuvring;
+pub mod prime;
+pub mod terms;
 
 use crate::frame::{Direction, ForceComponent, LoadKind, VelocityAxis};
 pub use added_mass::{AddedMass, AddedMassConvergence, AddedMassMethod};

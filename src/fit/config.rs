@@ -36,6 +36,15 @@ pub struct FitConfig {
     /// What the manoeuvring fit does with the quadratic increments `v|v|`, `r|r|`, `w|w|`,
     /// `q|q|` of combined-motion runs (default `report`).
     pub manoeuvring_quadratic: QuadraticTerms,
+    /// Whether a total-force (captive-model) fit has a constant offset per lateral
+    /// component (Y, K, N; Z, M), as towing-tank data carry from model asymmetry and
+    /// mounting (default true). It is reported with its standard error; the simulator never
+    /// applies it.
+    pub captive_offset: bool,
+    /// Reference length of the nondimensional (prime) derivatives, m (default: the batch's
+    /// hull length).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub prime_length_m: Option<f64>,
 }
 
 /// The manoeuvring fit's quadratic increments over the single-axis cross-flow drag.
@@ -83,6 +92,8 @@ impl Default for FitConfig {
             weighting: Weighting::Pooled,
             consistency_alpha: 0.001,
             manoeuvring_quadratic: QuadraticTerms::Report,
+            captive_offset: true,
+            prime_length_m: None,
         }
     }
 }

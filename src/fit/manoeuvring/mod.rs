@@ -28,6 +28,7 @@
 //! with its reason: no cross-plane terms are fitted.
 
 mod prediction;
+pub mod prime;
 pub mod report;
 mod series;
 
@@ -37,7 +38,8 @@ use crate::fit::estimate::inference::{nested_p, verdict};
 use crate::fit::estimate::loo::{self, KnownModel};
 use crate::fit::estimate::Estimate;
 use hydrosim::coefficients::manoeuvring::{
-    DerivativeFit, DroppedRun, Manoeuvring, ManoeuvringPoint, Plane, PlaneFit, Regressor, TermTest,
+    DerivativeFit, DroppedRun, Manoeuvring, ManoeuvringPoint, ModelForm, Plane, PlaneFit,
+    Regressor, TermTest,
 };
 use hydrosim::coefficients::CoefficientFile;
 use hydrosim::frame::ForceComponent;
@@ -53,7 +55,7 @@ fn fit_component(
     ctx: &Context,
     file: &CoefficientFile,
     points: &[&Point],
-    plane: Plane,
+    (plane, form): (Plane, ModelForm),
     c: ForceComponent,
 ) -> Option<DerivativeFit> {
     let i = c.index();
@@ -68,12 +70,11 @@ fn fit_component(
         shared: prediction::factor(file, &grads, c),
     };
     let present = |t: &Regressor| points.iter().any(|p| t.value(p.record.nu) != 0.0);
-    let base: Vec<Regressor> = plane
-        .base_terms(c)
-        .iter()
-        .copied()
-        .filter(present)
-        .collect();
+    let terms = match form {
+        ModelForm::Increment => plane.base_terms(c).to_vec(),
+        ModelForm::Total => plane.total_terms(c, ctx.cfg.captive_offset),
+    };
+    let base: Vec<Regressor> = terms.into_iter().filter(present).collect();
     if base.is_empty() || points.len() < base.len() + 1 {
         return None;
     }
@@ -193,14 +194,17 @@ fn points_of(batch: &Batch, file: &CoefficientFile, excluded: &mut Vec<String>) 
             ));
             continue;
         };
-        let single_axis = match file.damping(nu, s.case.rudder_deg.to_radians()) {
-            Ok(t) => t,
-            Err(e) => {
-                excluded.push(why(format!("no single-axis prediction: {e}")));
-                continue;
-            }
+        // Without single-axis sets at its rudder angle the run is a captive-model point,
+        // fitted as a total force (`ModelForm::Total`).
+        let (single_axis, captive) = match file.damping(nu, s.case.rudder_deg.to_radians()) {
+            Ok(t) => (t, None),
+            Err(e) => (
+                [0.0; 6],
+                Some(why(format!("no single-axis prediction: {e}"))),
+            ),
         };
         out.push(Point {
+            captive,
             gradient: prediction::gradient(file, s.case.rudder_deg, nu),
             record: ManoeuvringPoint {
                 run: s.case.file.clone(),
@@ -214,6 +218,25 @@ fn points_of(batch: &Batch, file: &CoefficientFile, excluded: &mut Vec<String>) 
         });
     }
     out
+}
+
+/// The model form of a plane from its points: total forces when none has single-axis sets
+/// at its rudder angle (captive-model data), else increments, the captive points then left
+/// out with the reason.
+fn plane_form(pts: &mut Vec<&Point>, excluded: &mut Vec<String>) -> ModelForm {
+    if pts.iter().all(|p| p.captive.is_some()) {
+        return ModelForm::Total;
+    }
+    pts.retain(|p| match &p.captive {
+        Some(why) => {
+            excluded.push(format!(
+                "{why}; the plane's other runs have one, so it is not a captive-model series"
+            ));
+            false
+        }
+        None => true,
+    });
+    ModelForm::Increment
 }
 
 /// Fit the combined-motion runs of `batch` against the single-axis fit `file` (its sets,
@@ -253,8 +276,13 @@ pub fn fit_manoeuvring(
         optional_tests,
     };
     let mut planes = Vec::new();
+    let mut total = Vec::new();
     for plane in Plane::ALL {
-        let pts: Vec<&Point> = points.iter().filter(|p| p.record.plane == plane).collect();
+        let mut pts: Vec<&Point> = points.iter().filter(|p| p.record.plane == plane).collect();
+        let form = plane_form(&mut pts, excluded);
+        if form == ModelForm::Total {
+            total.push(plane);
+        }
         if pts.is_empty() {
             continue;
         }
@@ -262,16 +290,26 @@ pub fn fit_manoeuvring(
             .components()
             .iter()
             .filter(measured)
-            .filter_map(|&c| fit_component(&ctx, file, &pts, plane, c))
+            .filter_map(|&c| fit_component(&ctx, file, &pts, (plane, form), c))
             .collect();
         if !fits.is_empty() {
-            planes.push(PlaneFit { plane, fits });
+            planes.push(PlaneFit { plane, form, fits });
         }
     }
-    Some(Manoeuvring {
+    let mut m = Manoeuvring {
         planes,
-        points: points.into_iter().map(|p| p.record).collect(),
+        // The captive points of an increment plane were left out (`plane_form`).
+        points: points
+            .into_iter()
+            .filter(|p| p.captive.is_none() || total.contains(&p.record.plane))
+            .map(|p| p.record)
+            .collect(),
         includes_added_mass_coupling: true,
         method: METHOD.into(),
-    })
+        prime: None,
+    };
+    let (aft, fore) = batch.hull.extent();
+    let length = ctx.cfg.prime_length_m.unwrap_or(fore - aft);
+    m.prime = prime::prime(file, &m, length);
+    Some(m)
 }

@@ -1,6 +1,6 @@
 //! The fit report's section on the manoeuvring derivatives.
 
-use hydrosim::coefficients::manoeuvring::{DerivativeFit, Manoeuvring};
+use hydrosim::coefficients::manoeuvring::{DerivativeFit, Manoeuvring, ModelForm};
 use std::fmt::Write as _;
 
 /// Flags of one component's fit, for the table.
@@ -46,17 +46,50 @@ pub fn summary(m: &Manoeuvring) -> String {
                     .collect();
             let used = if p.is_complete() {
                 "used"
+            } else if p.form == ModelForm::Total {
+                "total forces of captive-model runs, not used by the simulator"
             } else {
                 "incomplete, not used"
             };
             format!("{} ({used}): {}", p.plane.name(), terms.join(", "))
         })
         .collect();
-    format!(
+    let mut out = format!(
         "manoeuvring: {} combined-motion runs; {}",
         m.points.len(),
         planes.join("; ")
-    )
+    );
+    if let Some(p) = &m.prime {
+        let d: Vec<String> = p
+            .derivatives
+            .iter()
+            .map(|d| format!("{} {:.6} +- {:.6}", d.symbol, d.value, d.std_error))
+            .collect();
+        out.push_str(&format!(
+            "\nprime derivatives (L {} m, U {:.4} m/s, rho {} kg/m^3): {}",
+            p.length_m,
+            p.speed_mps,
+            p.density_kg_m3,
+            d.join(", ")
+        ));
+    }
+    out
+}
+
+/// The prime-system table of the section (empty without one).
+fn prime_section(m: &Manoeuvring) -> String {
+    let Some(p) = &m.prime else {
+        return String::new();
+    };
+    let mut s = format!(
+        "### Nondimensional derivatives (prime system)\n\nAt U = {:.4} m/s (the runs' median speed), L = {} m, rho = {} kg/m^3; Y' = Y / (0.5 rho U^2 L^2), N' = N / (0.5 rho U^2 L^3); moments about {}. The file keeps the dimensional values.\n\n| derivative | value | std error |\n|---|---:|---:|\n",
+        p.speed_mps, p.length_m, p.density_kg_m3, p.moment_reference
+    );
+    for d in &p.derivatives {
+        let _ = writeln!(s, "| {} | {:.6} | {:.6} |", d.symbol, d.value, d.std_error);
+    }
+    s.push('\n');
+    s
 }
 
 /// `## Manoeuvring derivatives`: every fitted term with its standard error, whether the
@@ -72,6 +105,8 @@ pub fn markdown_section(m: &Manoeuvring) -> String {
     for p in &m.planes {
         let used = if p.is_complete() {
             "the simulator uses them in place of the analytic lift"
+        } else if p.form == ModelForm::Total {
+            "total forces of captive-model runs (no single-axis sets at their rudder angles), with an offset per lateral component; the simulator keeps the analytic lift and damping in this plane"
         } else {
             "incomplete (a translation and a rotation run kind are both needed for the force and the moment): the simulator keeps the analytic lift in this plane"
         };
@@ -130,5 +165,6 @@ pub fn markdown_section(m: &Manoeuvring) -> String {
             s.push('\n');
         }
     }
+    s.push_str(&prime_section(m));
     s
 }

@@ -17,6 +17,9 @@ pub(super) struct Point {
     pub record: ManoeuvringPoint,
     /// The gradient of its single-axis prediction with respect to the sets' coefficients.
     pub gradient: Gradient,
+    /// A captive-model run (why it has no single-axis prediction; that prediction is then
+    /// 0): no single-axis sets at its rudder angle.
+    pub captive: Option<String>,
 }
 
 /// What the fits of every component share.
