@@ -168,7 +168,11 @@ fn empty_binary_and_unknown_files_are_refused() {
     let e = fluent::parse("\"r\"\n\"Iteration\" \"fx\"\n(\"Iteration\" \"fx\"\n", p()).unwrap_err();
     assert_eq!(e.line, Some(3));
     let e = fluent::parse("\"r\"\n\"Step\" \"fx\"\n(\"Step\" \"fx\")\n1 2\n", p()).unwrap_err();
-    assert!(e.to_string().contains("'Iteration' or 'Time Step'"), "{e}");
+    assert!(
+        e.to_string()
+            .contains("'Iteration', 'Time Step' or 'Flow Time'"),
+        "{e}"
+    );
 }
 
 const SCALAR_FORCES: &str = "\
@@ -294,4 +298,29 @@ fn xy_file_with_several_blocks_tabs_spaces_and_non_monotonic_x() {
     assert!(e.to_string().contains("not closed"), "{e}");
     let e = fluent::parse("((xy/key/label \"a\")\n1 2 3\n)\n", p()).unwrap_err();
     assert_eq!(e.line, Some(2));
+}
+
+#[test]
+fn a_monitor_history_written_against_flow_time_is_read_in_time_order() {
+    // The shape of a surface or force monitor written to file in a transient run: a quoted
+    // title, `"Flow Time"` and the monitor's name on one tab-separated line, no
+    // parenthesised list, CRLF line ends; the time steps change (0.01 s, then 0.005 s) and
+    // a restart from an earlier time repeats 0.03 s.
+    let text = "\"Drag Convergence\"\r\n\"Flow Time\"\t\"cd\"\r\n0.01\t1.25\r\n0.02\t1.2\r\n0.03\t1.19\r\n0.03\t1.18\r\n0.035\t1.17\r\n0.04\t1.165\r\n";
+    let r = report(text);
+    assert_eq!(r.title, "Drag Convergence");
+    assert_eq!(r.index_name, "Flow Time");
+    assert_eq!(r.columns, ["flow-time", "cd"]);
+    assert_eq!(
+        r.column("flow-time").unwrap(),
+        [0.01, 0.02, 0.03, 0.035, 0.04]
+    );
+    // The later row at 0.03 s wins, as a repeated step does.
+    assert_eq!(r.column("cd").unwrap(), [1.25, 1.2, 1.18, 1.17, 1.165]);
+    assert_eq!(r.duplicates_replaced, 1);
+    assert!(r.index.windows(2).all(|w| w[0] < w[1]));
+    // A negative time names its line.
+    let bad = fluent::parse("\"m\"\n\"Flow Time\" \"cd\"\n0.01 1\n-0.02 1\n", p()).unwrap_err();
+    assert_eq!(bad.line, Some(4), "{bad}");
+    assert!(bad.to_string().contains("non-negative Flow Time"), "{bad}");
 }

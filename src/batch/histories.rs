@@ -85,7 +85,16 @@ fn from_report(rf: &ReportFile, cfg: &BatchConfig, file: usize, path: &Path) -> 
     if rf.index.len() <= start {
         return Err(Error::format(path, None, "no data rows after the header"));
     }
-    let x: Vec<f64> = rf.index[start..].iter().map(|&k| k as f64).collect();
+    // A transient run's history is in flow time when the file has it: the trend and the
+    // decay fit are then least squares in time, right for unequal time steps.
+    let x: Vec<f64> = match rf
+        .columns
+        .iter()
+        .position(|c| c.eq_ignore_ascii_case("flow-time"))
+    {
+        Some(t) => rf.values[t][start..].to_vec(),
+        None => rf.index[start..].iter().map(|&k| k as f64).collect(),
+    };
     let mut h = Histories {
         seen: candidates.clone(),
         ..Histories::default()

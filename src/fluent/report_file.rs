@@ -4,7 +4,9 @@
 //! only `"Iteration" "first-column etc.."`); line 3 the authoritative column list
 //! `("Iteration" "fx" "fy(hull)" "flow-time")`; then one whitespace-separated row per
 //! iteration or time step. A legacy monitor history (`"Convergence history of ..."` then
-//! `"Iteration" "name"`, no line 3) is accepted too.
+//! `"Iteration" "name"`, no line 3) is accepted too, and so is a monitor written to file
+//! against flow time (`"Drag Convergence"` then `"Flow Time" "cd"`, tab- or space-separated,
+//! no line 3): its flow time becomes the `flow-time` column and the rows are ordered by it.
 //!
 //! Handled: names with spaces and parentheses, `flow-time` anywhere or absent, `%.16g` and
 //! 7-digit numbers, a step-0 row (kept; callers decide), restarts that repeat indices (the
@@ -20,11 +22,13 @@ use std::path::Path;
 pub struct ReportFile {
     /// The report-file name on line 1 (may differ from the file name).
     pub title: String,
-    /// Name of the index column: `Iteration` or `Time Step`.
+    /// Name of the index column: `Iteration`, `Time Step` or `Flow Time`.
     pub index_name: String,
-    /// The other column names, in file order (`flow-time` included when present).
+    /// The other column names, in file order (`flow-time` included when present; first when
+    /// the index is the flow time).
     pub columns: Vec<String>,
-    /// The index of each row, strictly increasing.
+    /// The index of each row, strictly increasing: the iteration or time step, or for a
+    /// flow-time index an ordering key (the time's bits; 0 at time 0).
     pub index: Vec<i64>,
     /// `values[c][r]`: column `c` at row `r`.
     pub values: Vec<Vec<f64>>,
@@ -107,8 +111,14 @@ pub fn parse(text: &str, path: &Path) -> Result<ReportFile> {
         .collect();
     let h = parse_header(&lines, path)?;
     let data = &lines[h.data_start.min(lines.len())..];
-    let r = parse_rows(data, &h.names, path, text.ends_with('\n'))?;
-    let columns: Vec<String> = h.names[1..].to_vec();
+    let r = parse_rows(data, &h, path, text.ends_with('\n'))?;
+    let columns: Vec<String> = if h.time_index {
+        std::iter::once("flow-time".to_string())
+            .chain(h.names[1..].iter().cloned())
+            .collect()
+    } else {
+        h.names[1..].to_vec()
+    };
     let mut index = Vec::with_capacity(r.rows.len());
     let mut values = vec![Vec::with_capacity(r.rows.len()); columns.len()];
     for (k, row) in r.rows {
@@ -134,6 +144,8 @@ struct Header {
     title: String,
     names: Vec<String>,
     data_start: usize,
+    /// The index is the flow time, s (a real number), not a step count.
+    time_index: bool,
 }
 
 /// Title line, quoted header line and (optionally) the parenthesised column list.
@@ -193,17 +205,21 @@ fn parse_header(lines: &[(usize, &str)], path: &Path) -> Result<Header> {
     };
     let index_name = names[0].clone();
     let idx_lower = index_name.to_ascii_lowercase();
-    if idx_lower != "iteration" && idx_lower != "time step" {
+    let time_index = matches!(idx_lower.as_str(), "flow time" | "flow-time" | "time");
+    if idx_lower != "iteration" && idx_lower != "time step" && !time_index {
         return Err(Error::format(
             path,
             Some(header_line),
-            format!("expected the index column 'Iteration' or 'Time Step', found '{index_name}'"),
+            format!(
+                "expected the index column 'Iteration', 'Time Step' or 'Flow Time', found '{index_name}'"
+            ),
         ));
     }
     Ok(Header {
         title,
         names,
         data_start,
+        time_index,
     })
 }
 
@@ -218,11 +234,11 @@ struct Rows {
 /// The data lines after the header; `names` are the columns, the index first.
 fn parse_rows(
     data: &[(usize, &str)],
-    names: &[String],
+    h: &Header,
     path: &Path,
     ends_with_newline: bool,
 ) -> Result<Rows> {
-    let index_name = &names[0];
+    let names = &h.names;
     let nfield = names.len();
     let mut rows: BTreeMap<i64, Vec<f64>> = BTreeMap::new();
     let mut duplicates = 0;
@@ -266,18 +282,13 @@ fn parse_rows(
             }
             Err(e) => return Err(e),
         };
-        let idx = parsed[0];
-        if idx < 0.0 || idx.fract() != 0.0 || idx > 1e15 {
-            return Err(Error::format(
-                path,
-                Some(ln),
-                format!(
-                    "expected a whole non-negative {index_name} in the first field, found '{}'",
-                    fields[0]
-                ),
-            ));
-        }
-        if rows.insert(idx as i64, parsed[1..].to_vec()).is_some() {
+        let key = row_key(parsed[0], fields[0], h, path, ln)?;
+        let row = if h.time_index {
+            parsed
+        } else {
+            parsed[1..].to_vec()
+        };
+        if rows.insert(key, row).is_some() {
             duplicates += 1;
         }
     }
@@ -286,4 +297,34 @@ fn parse_rows(
         duplicates,
         truncated_line,
     })
+}
+
+/// The ordering key of a row whose first field (`field`, parsed `idx`) is its index: the
+/// iteration or time step, or for a flow-time index the time's bits (non-negative floats
+/// order as their bits, so the rows stay in time order and a repeated time replaces the
+/// earlier row, as a repeated step does).
+fn row_key(idx: f64, field: &str, h: &Header, path: &Path, ln: usize) -> Result<i64> {
+    let index_name = &h.names[0];
+    if h.time_index {
+        if !(idx.is_finite() && idx >= 0.0) {
+            return Err(Error::format(
+                path,
+                Some(ln),
+                format!(
+                    "expected a non-negative {index_name} (s) in the first field, found '{field}'"
+                ),
+            ));
+        }
+        return Ok((idx + 0.0).to_bits() as i64);
+    }
+    if idx < 0.0 || idx.fract() != 0.0 || idx > 1e15 {
+        return Err(Error::format(
+            path,
+            Some(ln),
+            format!(
+                "expected a whole non-negative {index_name} in the first field, found '{field}'"
+            ),
+        ));
+    }
+    Ok(idx as i64)
 }
