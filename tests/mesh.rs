@@ -314,11 +314,19 @@ fn broken_meshes_are_refused_naming_the_first_bad_facet() {
     let hull_facets = crossing.len();
     crossing.extend(cuboid([0.10, -0.005, -0.16], [0.25, 0.005, -0.05]));
     match defect(&crossing) {
-        MeshDefect::SelfIntersecting { facet, other } => {
+        MeshDefect::SelfIntersecting {
+            facet,
+            other,
+            bound_m3,
+            volume_m3,
+            ..
+        } => {
             assert!(
                 facet <= hull_facets && other > hull_facets,
                 "{facet} {other}"
-            )
+            );
+            // Not a sliver: its effect on the volume is beyond 0.1 % of it.
+            assert!(bound_m3 > 1e-3 * volume_m3, "{bound_m3} {volume_m3}");
         }
         d => panic!("{d:?}"),
     }

@@ -250,13 +250,20 @@ fn a_real_cad_export_is_welded_closed_and_refused_for_its_overlapping_parts() {
     let tris = stl::read(&p).unwrap();
     assert_eq!(tris.len(), 288);
     let m = Mesh::from_triangles(&tris);
-    assert_eq!(
-        hydrofit::tables::mesh::check(&m),
+    // Its parts overlap: 65 crossing pairs whose effect may reach 86 % of the volume.
+    match hydrofit::tables::mesh::check(&m) {
         Err(hydrofit::tables::mesh::MeshDefect::SelfIntersecting {
             facet: 51,
-            other: 141
-        })
-    );
+            other: 141,
+            pairs,
+            bound_m3,
+            volume_m3,
+        }) => assert!(
+            pairs > 1 && bound_m3 > 0.1 * volume_m3,
+            "{pairs} {bound_m3}"
+        ),
+        other => panic!("{other:?}"),
+    }
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("t.json");
     let o = buoyancy_stl(&p, &out, &[]);
@@ -266,4 +273,109 @@ fn a_real_cad_export_is_welded_closed_and_refused_for_its_overlapping_parts() {
         "{err}"
     );
     assert!(err.contains("bytes 2584 to 2634") && !out.exists(), "{err}");
+}
+
+/// The displaced volume and centre of buoyancy (body frame of the file, z up) of a loaded
+/// mesh with its still waterline at height `waterline` of the file's z: the file's frame
+/// turned 180 degrees about x into hydrofit's body frame (z down), CO at depth `waterline`.
+fn displaced(body: &hydrofit::tables::mesh::MeshBody, waterline: f64) -> (f64, [f64; 3]) {
+    let turned = Mesh {
+        vertices: body
+            .mesh
+            .vertices
+            .iter()
+            .map(|p| [p[0], -p[1], -p[2]])
+            .collect(),
+        facets: body.mesh.facets.clone(),
+    };
+    let b = hydrofit::tables::mesh::clip::submerged(
+        &turned,
+        hydrofit::tables::mesh::Pose {
+            z0: waterline,
+            theta: 0.0,
+            phi: 0.0,
+        },
+    );
+    (b.volume, [b.centre[0], -b.centre[1], -b.centre[2]])
+}
+
+#[test]
+fn real_exports_with_seam_slivers_or_unwelded_corners_are_accepted_with_their_displacement() {
+    // DTMB 5415 (tests/fixtures/dtmb5415-stl/README.md): two seam slivers cross their
+    // neighbours; RM3's float (tests/fixtures/wecsim-rm3-stl/README.md): corners equal only
+    // to their last digits. Expected volumes from an independent clipping script (no
+    // hydrofit code), and the published ones for the record.
+    let cases = [
+        (
+            "tests/fixtures/dtmb5415-stl/dtmb5415.stl",
+            6.15,
+            8386.4651,
+            3.6630,
+            8424.0,
+        ),
+        (
+            "tests/fixtures/wecsim-rm3-stl/float.stl",
+            0.72,
+            728.3817,
+            -0.5819,
+            725.834,
+        ),
+    ];
+    for (file, waterline, independent, zb, published) in cases {
+        let path = crate::root().join(file);
+        let body = hydrofit::tables::mesh::load(&path).unwrap();
+        let warnings = body.warnings();
+        assert!(!warnings.is_empty(), "{file}: a repaired export warns");
+        let (v, c) = displaced(&body, waterline);
+        eprintln!(
+            "{file}: {v:.4} m^3 (independent {independent}, published {published}: {:+.2} %), centre z {:.4} m; {warnings:?}",
+            100.0 * (v - published) / published,
+            c[2]
+        );
+        assert!((v - independent).abs() < 0.002 * independent, "{file}: {v}");
+        assert!((c[2] - zb).abs() < 1e-3, "{file}: centre {c:?}");
+    }
+    let dtmb = hydrofit::tables::mesh::load(&crate::root().join(cases[0].0)).unwrap();
+    let pairs: Vec<[usize; 2]> = dtmb.summary.crossings.iter().map(|c| c.facets).collect();
+    assert_eq!(
+        pairs,
+        [[829, 3427], [829, 3428], [1682, 3408], [1682, 3409]]
+    );
+    let float = hydrofit::tables::mesh::load(&crate::root().join(cases[1].0)).unwrap();
+    assert_eq!(float.repairs.welded_vertices, 6);
+    // `mesh-check` prints the report and accepts the export.
+    let o = Command::new(env!("CARGO_BIN_EXE_hydrofit"))
+        .arg("mesh-check")
+        .arg(crate::root().join(cases[0].0))
+        .output()
+        .unwrap();
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{out}");
+    assert!(out.contains("crossing facet pairs accepted: 4"), "{out}");
+}
+
+#[test]
+fn a_real_hole_is_still_refused() {
+    // The RM3 float with the facets around its lowest point removed: welding cannot close
+    // that, and holes are refused whatever their size (they are not capped), naming a
+    // facet at the rim.
+    let path = crate::root().join("tests/fixtures/wecsim-rm3-stl/float.stl");
+    let tris = stl::read(&path).unwrap();
+    let lowest = tris
+        .iter()
+        .map(|t| t.iter().map(|p| p[2]).fold(f64::MAX, f64::min))
+        .fold(f64::MAX, f64::min);
+    let kept: Vec<_> = tris
+        .iter()
+        .filter(|t| t.iter().map(|p| p[2]).fold(f64::MAX, f64::min) > lowest + 0.05)
+        .cloned()
+        .collect();
+    assert!(kept.len() < tris.len());
+    let dir = tempfile::tempdir().unwrap();
+    let holed = dir.path().join("holed.stl");
+    stl::write_binary(&kept, &holed, "RM3 float with a hole").unwrap();
+    let err = hydrofit::tables::mesh::load(&holed)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("no other facet shares"), "{err}");
 }

@@ -126,7 +126,7 @@ fn heel_axis(
 /// `hydrofit buoyancy --stl`: check the mesh, sweep the table, write it (and the upright
 /// slice for the simulator).
 pub(super) fn buoyancy_mesh(path: &Path, o: MeshTableOptions) -> crate::Result<()> {
-    let body = mesh::load(path)?;
+    let body = super::mesh_check::load_mesh(path)?;
     let (z, t) = if o.report_grid {
         tables::report_axes()
     } else {
@@ -200,7 +200,7 @@ pub(super) fn crosscheck(a: &CrosscheckArgs) -> crate::Result<()> {
                     "give two of --hull, --stl and --cad, not all three",
                 ));
             }
-            let body = mesh::load(s)?;
+            let body = super::mesh_check::load_mesh(s)?;
             (
                 crosscheck::against_cad(crosscheck::Computed::Mesh(&body), c, tol)?,
                 c,
@@ -215,7 +215,10 @@ pub(super) fn crosscheck(a: &CrosscheckArgs) -> crate::Result<()> {
         }
         (None, Some(s)) => {
             let h = tables::read_hull(hull)?;
-            (crosscheck::against_mesh(&h, &mesh::load(s)?, tol), s)
+            (
+                crosscheck::against_mesh(&h, &super::mesh_check::load_mesh(s)?, tol),
+                s,
+            )
         }
         (None, None) => {
             return Err(crate::Error::invalid(
@@ -266,7 +269,11 @@ pub(super) fn equilibrium(a: &EquilibriumArgs) -> crate::Result<()> {
     let (cog_x, cog_z) = (a.cog_x, a.cog_z);
     let cog = [cog_x, cog_z];
     let (body, name, input): (Box<dyn Displacement>, String, &Path) = match stl {
-        Some(s) => (Box::new(mesh::load(s)?), s.display().to_string(), s),
+        Some(s) => (
+            Box::new(super::mesh_check::load_mesh(s)?),
+            s.display().to_string(),
+            s,
+        ),
         None => {
             let h = tables::read_hull(hull)?;
             let name = h.name.clone();

@@ -5,12 +5,14 @@
 
 mod hydrostatics;
 mod layout;
+mod mesh_check;
 mod pipeline;
 mod tools;
 mod values;
 
 pub use hydrostatics::{BuoyancyArgs, CrosscheckArgs, EquilibriumArgs};
 pub use layout::Layout;
+pub use mesh_check::MeshCheckArgs;
 pub use pipeline::{run_table, summary, FitArgs, IngestArgs, RunArgs, REALISTIC_SEED};
 pub use tools::{AddedMassArgs, ManoeuvresArgs, SimulateArgs, SynthArgs};
 
@@ -50,6 +52,10 @@ pub enum Command {
     /// Floating equilibrium (depth of CO and trim) for a mass and centre of gravity, of a
     /// hull by quadrature or of a closed STL mesh by clipping.
     Equilibrium(EquilibriumArgs),
+    /// Check a CAD export (STL) as the mesh commands load it: vertices welded within a
+    /// tolerance relative to its size, slivers and repeated facets dropped, crossings
+    /// accepted when their effect on the enclosed volume is below 0.1 % of it; the report.
+    MeshCheck(MeshCheckArgs),
     /// Added mass of a hull from its geometry: the potential-flow panel method (default) at
     /// two panel counts with the estimated error, or strip theory; optionally as JSON (the
     /// coefficient file's `added_mass` entry).
@@ -73,6 +79,7 @@ impl Command {
             Command::Buoyancy(a) => a.run(),
             Command::Crosscheck(a) => a.run(),
             Command::Equilibrium(a) => a.run(),
+            Command::MeshCheck(a) => a.run(),
             Command::AddedMass(a) => a.run(),
             Command::Simulate(a) => a.run(),
             Command::Manoeuvres(a) => a.run(),

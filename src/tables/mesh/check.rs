@@ -1,7 +1,9 @@
 //! What a mesh must be before its hydrostatics mean anything: closed (every edge shared by
 //! exactly two facets), consistently oriented (the two run the edge in opposite directions),
-//! no degenerate facet, no two facets crossing, and a positive enclosed volume (facets face
-//! out). Facets are numbered from 1 in the order of the file.
+//! no degenerate facet, no two facets crossing beyond what changes the enclosed volume by
+//! more than [`CROSSING_RELATIVE`] of it, and a positive enclosed volume (facets face out).
+//! Facets are numbered from 1 in the order of the mesh ([`MeshDefect::renumbered`] gives
+//! the file's).
 
 use super::model::Mesh;
 use crate::tables::geometry::{dot, norm, sub};
@@ -42,12 +44,19 @@ pub enum MeshDefect {
         /// Of its three edges, how many disagree with the neighbour's.
         edges: usize,
     },
-    /// Two facets that cross each other (not at a shared corner or edge).
+    /// Facets that cross each other (not at a shared corner or edge) by more than the
+    /// volume tolerance allows.
     SelfIntersecting {
-        /// 1-based facet number (the lower of the two).
+        /// 1-based facet number (the lower of the first crossing pair).
         facet: usize,
         /// The other facet, 1-based.
         other: usize,
+        /// Crossing pairs found.
+        pairs: usize,
+        /// The bound on their effect on the enclosed volume, m^3.
+        bound_m3: f64,
+        /// The enclosed volume, m^3.
+        volume_m3: f64,
     },
     /// Consistently oriented but facing inward: negative enclosed volume.
     InsideOut {
@@ -57,6 +66,28 @@ pub enum MeshDefect {
 }
 
 impl MeshDefect {
+    /// The defect with its facet numbers those of the file: `origin[f]` is the 0-based file
+    /// facet of mesh facet `f` (facets dropped by the repairs shift the numbering).
+    pub fn renumbered(mut self, origin: &[usize]) -> Self {
+        let map = |f: &mut usize| {
+            if let Some(o) = origin.get(*f - 1) {
+                *f = o + 1;
+            }
+        };
+        match &mut self {
+            MeshDefect::Degenerate { facet, .. }
+            | MeshDefect::Open { facet, .. }
+            | MeshDefect::NonManifold { facet, .. }
+            | MeshDefect::Flipped { facet, .. } => map(facet),
+            MeshDefect::SelfIntersecting { facet, other, .. } => {
+                map(facet);
+                map(other);
+            }
+            MeshDefect::Empty | MeshDefect::InsideOut { .. } => {}
+        }
+        self
+    }
+
     /// The 1-based facet the defect names, if any.
     pub fn facet(&self) -> Option<usize> {
         match *self {
@@ -91,9 +122,17 @@ impl fmt::Display for MeshDefect {
                 f,
                 "facet {facet} is oriented against its neighbours ({edges} of its 3 edges run the same way as theirs): expected consistently outward facets"
             ),
-            MeshDefect::SelfIntersecting { facet, other } => write!(
+            MeshDefect::SelfIntersecting {
+                facet,
+                other,
+                pairs,
+                bound_m3,
+                volume_m3,
+            } => write!(
                 f,
-                "facet {facet} crosses facet {other}: expected a surface that does not intersect itself"
+                "facet {facet} crosses facet {other} ({pairs} crossing pair(s), whose effect on the enclosed volume may reach {bound_m3:.3e} m^3, {:.3} % of {volume_m3:.6e} m^3, beyond {} %): expected a surface that does not intersect itself",
+                100.0 * bound_m3 / volume_m3.abs().max(f64::MIN_POSITIVE),
+                100.0 * CROSSING_RELATIVE
             ),
             MeshDefect::InsideOut { volume } => write!(
                 f,
@@ -103,8 +142,22 @@ impl fmt::Display for MeshDefect {
     }
 }
 
-/// What a sound mesh measures.
+/// Crossings whose total effect on the enclosed volume stays below this fraction of it are
+/// accepted with a warning (0.1 %: a sliver at a deck seam changes no displaced volume).
+pub const CROSSING_RELATIVE: f64 = 1e-3;
+
+/// Two facets that cross, accepted for their small effect.
 #[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Crossing {
+    /// 1-based facet numbers (mesh order).
+    pub facets: [usize; 2],
+    /// The bound on its effect on the enclosed volume, m^3: the smaller facet's area times
+    /// the largest distance of its corners from the other's plane.
+    pub bound_m3: f64,
+}
+
+/// What a sound mesh measures.
+#[derive(Debug, Clone, PartialEq)]
 pub struct MeshSummary {
     /// Facets.
     pub facets: usize,
@@ -114,6 +167,15 @@ pub struct MeshSummary {
     pub volume: f64,
     /// Surface area, m^2.
     pub surface_area: f64,
+    /// Crossing facets accepted for their small effect (empty for a clean mesh).
+    pub crossings: Vec<Crossing>,
+}
+
+impl MeshSummary {
+    /// The bound on the crossings' effect on the enclosed volume, m^3.
+    pub fn crossing_bound_m3(&self) -> f64 {
+        self.crossings.iter().map(|c| c.bound_m3).sum()
+    }
 }
 
 /// Check a mesh; the first defect in the order degenerate, open, non-manifold, flipped,
@@ -124,8 +186,27 @@ pub fn check(mesh: &Mesh) -> Result<MeshSummary, MeshDefect> {
     }
     degenerate(mesh)?;
     edges(mesh)?;
-    self_intersection(mesh)?;
+    let pairs = self_intersection(mesh);
     let volume = mesh.signed_volume();
+    let crossings: Vec<Crossing> = pairs
+        .iter()
+        .map(|&(i, j)| Crossing {
+            facets: [i + 1, j + 1],
+            bound_m3: crossing_bound(&mesh.triangle(i), &mesh.triangle(j)),
+        })
+        .collect();
+    let bound: f64 = crossings.iter().map(|c| c.bound_m3).sum();
+    if let Some(&(i, j)) = pairs.first() {
+        if bound.is_nan() || bound > CROSSING_RELATIVE * volume.abs() {
+            return Err(MeshDefect::SelfIntersecting {
+                facet: i + 1,
+                other: j + 1,
+                pairs: pairs.len(),
+                bound_m3: bound,
+                volume_m3: volume,
+            });
+        }
+    }
     if volume <= 0.0 {
         return Err(MeshDefect::InsideOut { volume });
     }
@@ -134,6 +215,7 @@ pub fn check(mesh: &Mesh) -> Result<MeshSummary, MeshDefect> {
         vertices: mesh.vertices.len(),
         volume,
         surface_area: mesh.surface_area(),
+        crossings,
     })
 }
 
@@ -269,9 +351,26 @@ fn cell_members(boxes: &[([i64; 3], [i64; 3])]) -> HashMap<[i64; 3], Vec<u32>> {
     grid
 }
 
+/// The bound on the effect of two crossing facets on the enclosed volume, m^3: the
+/// smaller of (area of one) x (largest distance of its corners from the other's plane).
+fn crossing_bound(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> f64 {
+    let one = |p: &[[f64; 3]; 3], q: &[[f64; 3]; 3]| {
+        let n = cross(sub(q[1], q[0]), sub(q[2], q[0]));
+        let len = norm(n);
+        let area = 0.5 * norm(cross(sub(p[1], p[0]), sub(p[2], p[0])));
+        let h = p
+            .iter()
+            .map(|v| (dot(sub(*v, q[0]), n) / len).abs())
+            .fold(0.0, f64::max);
+        area * h
+    };
+    one(a, b).min(one(b, a))
+}
+
 /// Pairs of facets in the same cell of a uniform grid (cell about twice the mean facet
-/// size), each pair tested once, in the cell where their boxes' overlap begins.
-fn self_intersection(mesh: &Mesh) -> Result<(), MeshDefect> {
+/// size), each pair tested once, in the cell where their boxes' overlap begins: every
+/// crossing pair (0-based, lower first), sorted.
+fn self_intersection(mesh: &Mesh) -> Vec<(usize, usize)> {
     let nf = mesh.facets.len();
     let (lo, _) = bounding_box(mesh);
     let extent: Vec<([f64; 3], [f64; 3])> = (0..nf)
@@ -314,7 +413,7 @@ fn self_intersection(mesh: &Mesh) -> Result<(), MeshDefect> {
         boxes = cells(cell);
     }
     let grid = cell_members(&boxes);
-    let mut worst: Option<(usize, usize)> = None;
+    let mut found: Vec<(usize, usize)> = Vec::new();
     for (c, members) in &grid {
         for (x, &fi) in members.iter().enumerate() {
             for &fj in &members[x + 1..] {
@@ -329,19 +428,11 @@ fn self_intersection(mesh: &Mesh) -> Result<(), MeshDefect> {
                     continue; // neighbours meet at a shared corner or edge
                 }
                 if triangles_cross(&mesh.triangle(i), &mesh.triangle(j)) {
-                    let pair = (i.min(j), i.max(j));
-                    if worst.is_none_or(|w| pair < w) {
-                        worst = Some(pair);
-                    }
+                    found.push((i.min(j), i.max(j)));
                 }
             }
         }
     }
-    match worst {
-        Some((f, o)) => Err(MeshDefect::SelfIntersecting {
-            facet: f + 1,
-            other: o + 1,
-        }),
-        None => Ok(()),
-    }
+    found.sort_unstable();
+    found
 }

@@ -12,6 +12,7 @@
 pub mod check;
 pub mod clip;
 pub mod model;
+pub mod repair;
 pub mod sweep;
 pub mod table;
 
@@ -28,6 +29,10 @@ pub struct MeshBody {
     pub source: hydrosim::table::MeshSource,
     /// What the checks measured.
     pub summary: MeshSummary,
+    /// What welding and the clean-up changed (empty for a mesh built in memory).
+    pub repairs: repair::Repairs,
+    /// The file's facet (0-based) of each mesh facet.
+    pub origin: Vec<usize>,
     radius: f64,
 }
 
@@ -36,6 +41,8 @@ impl MeshBody {
     pub fn new(mesh: Mesh, file: &str, sha256: String) -> Result<Self, MeshDefect> {
         let summary = check(&mesh)?;
         Ok(MeshBody {
+            repairs: repair::Repairs::default(),
+            origin: (0..mesh.facets.len()).collect(),
             radius: mesh.bounding_radius(),
             source: hydrosim::table::MeshSource {
                 file: file.to_string(),
@@ -65,7 +72,7 @@ pub fn load(path: &std::path::Path) -> crate::Result<MeshBody> {
     let bytes = std::fs::read(path).map_err(|e| crate::Error::io(path, e))?;
     crate::io::note_input(path);
     let facets = super::stl::parse(&bytes, path)?;
-    let mesh = Mesh::from_triangles(&facets.tris);
+    let (mesh, origin, repairs) = repair::weld(&facets.tris, repair::WELD_RELATIVE);
     let size = mesh.bounding_radius();
     if size.is_nan() || size > MAX_MESH_RADIUS_M {
         return Err(crate::Error::invalid(
@@ -76,19 +83,83 @@ pub fn load(path: &std::path::Path) -> crate::Result<MeshBody> {
             ),
         ));
     }
-    MeshBody::new(
+    let body = MeshBody::new(
         mesh,
         &path.display().to_string(),
         crate::batch::sha256_hex(&bytes),
     )
     .map_err(|d| {
+        let d = d.renumbered(&origin);
         let at = d.facet().map(|f| format!(" ({})", facets.locate(f)));
         crate::Error::invalid(
             path,
             d.facet().and_then(|f| facets.line(f)),
             format!("{d}{}", at.unwrap_or_default()),
         )
+    })?;
+    let mut summary = body.summary.clone();
+    for c in &mut summary.crossings {
+        c.facets = c.facets.map(|f| origin.get(f - 1).map_or(f, |o| o + 1));
+    }
+    Ok(MeshBody {
+        summary,
+        repairs,
+        origin,
+        ..body
     })
+}
+
+impl MeshBody {
+    /// Warnings about what the load repaired or accepted, one line each (none for a clean
+    /// mesh).
+    pub fn warnings(&self) -> Vec<String> {
+        let mut w = Vec::new();
+        let r = &self.repairs;
+        if r.welded_vertices > 0 {
+            w.push(format!(
+                "{} corner(s) welded to a vertex within {:.3e} m",
+                r.welded_vertices, r.weld_tolerance_m
+            ));
+        }
+        let list = |v: &[usize]| {
+            let shown: Vec<String> = v.iter().take(8).map(|f| f.to_string()).collect();
+            let more = if v.len() > 8 { ", ..." } else { "" };
+            format!("{}{more}", shown.join(", "))
+        };
+        if !r.dropped_degenerate.is_empty() {
+            w.push(format!(
+                "{} facet(s) left degenerate by welding dropped (facets {})",
+                r.dropped_degenerate.len(),
+                list(&r.dropped_degenerate)
+            ));
+        }
+        if !r.dropped_duplicates.is_empty() {
+            w.push(format!(
+                "{} repeated facet(s) dropped (facets {})",
+                r.dropped_duplicates.len(),
+                list(&r.dropped_duplicates)
+            ));
+        }
+        let s = &self.summary;
+        if !s.crossings.is_empty() {
+            let pairs: Vec<String> = s
+                .crossings
+                .iter()
+                .take(8)
+                .map(|c| format!("{} x {}", c.facets[0], c.facets[1]))
+                .collect();
+            w.push(format!(
+                "{} crossing facet pair(s) accepted ({}{}): their effect on the enclosed volume is at most {:.3e} m^3, {:.2e} of {:.6e} m^3",
+                s.crossings.len(),
+                pairs.join(", "),
+                if s.crossings.len() > 8 { ", ..." } else { "" },
+                s.crossing_bound_m3(),
+                s.crossing_bound_m3() / s.volume,
+                s.volume
+            ));
+        }
+        w
+    }
 }
 
 impl hydrosim::hydrostatics::Displacement for MeshBody {
