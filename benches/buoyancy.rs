@@ -8,6 +8,7 @@ use hydrosim::table::BuoyancyTable;
 use std::time::Instant;
 
 fn main() {
+    offsets_hull_table();
     mesh_tables();
     let h = Hull::default();
     for (name, (z, t)) in [
@@ -46,6 +47,81 @@ fn main() {
         "one inclined partly wet pose: {:.0} ns",
         start.elapsed().as_secs_f64() * 1e9 / n as f64
     );
+}
+
+/// The DARPA SUBOFF bare hull's radius, ft, at `x` ft from the nose (Groves, Huang and
+/// Chang 1989, DTRC/SHD-1298-01, Table 1).
+fn suboff_radius_ft(x: f64) -> f64 {
+    const RMAX: f64 = 5.0 / 6.0;
+    if x <= 3.333333 {
+        let a = 0.3 * x - 1.0;
+        let p = 1.126395101 * x * a.powi(4) + 0.442874707 * x * x * a.powi(3) + 1.0
+            - a.powi(4) * (1.2 * x + 1.0);
+        RMAX * p.max(0.0).powf(1.0 / 2.1)
+    } else if x <= 10.645833 {
+        RMAX
+    } else if x <= 13.979167 {
+        let (rh, k0, k1) = (0.1175, 10.0, 44.6244);
+        let xi: f64 = (13.979167 - x) / 3.333333;
+        let p = rh * rh
+            + rh * k0 * xi.powi(2)
+            + (20.0 - 20.0 * rh * rh - 4.0 * rh * k0 - k1 / 3.0) * xi.powi(3)
+            + (-45.0 + 45.0 * rh * rh + 6.0 * rh * k0 + k1) * xi.powi(4)
+            + (36.0 - 36.0 * rh * rh - 4.0 * rh * k0 - k1) * xi.powi(5)
+            + (-10.0 + 10.0 * rh * rh + rh * k0 + k1 / 3.0) * xi.powi(6);
+        RMAX * p.max(0.0).sqrt()
+    } else {
+        let u = 3.2 * x - 44.733333;
+        0.1175 * RMAX * (1.0 - u * u).max(0.0).sqrt()
+    }
+}
+
+/// The report's grid (depth 0 to 6 m at 1 mm, pitch 0 to 90 degrees) for an offsets hull of
+/// 25 stations (the SUBOFF body) and for the report's cylinder, in the same run.
+fn offsets_hull_table() {
+    use hydrosim::hull::Piece;
+    const FT: f64 = 0.3048;
+    let len = 14.291667;
+    let st: Vec<f64> = (0..25).map(|k| len * k as f64 / 24.0).collect();
+    let mid = 0.5 * len * FT;
+    let hull = Hull {
+        name: "suboff-25".into(),
+        pieces: vec![Piece::Offsets {
+            x: st.iter().rev().map(|s| mid - s * FT).collect(),
+            r: st.iter().rev().map(|&s| suboff_radius_ft(s) * FT).collect(),
+            file: None,
+        }],
+    };
+    let (z, t) = tables::report_axes();
+    let time = |h: &Hull, threads: usize| {
+        let t0 = Instant::now();
+        std::hint::black_box(BuoyancyTable::compute_threads(h, z, t, threads));
+        t0.elapsed().as_secs_f64()
+    };
+    let cylinder = time(&Hull::default(), 1);
+    // Before: the direct quadrature at every pose (1,000 poses spread over the grid).
+    let n = 1000;
+    let t0 = Instant::now();
+    let mut acc = 0.0;
+    for k in 0..n {
+        let idx = k * (z.n * t.n / n);
+        let (i, j) = (idx / t.n, idx % t.n);
+        acc += hydrosim::hydrostatics::submerged(&hull, z.at(i), t.at(j).to_radians()).volume;
+    }
+    std::hint::black_box(acc);
+    let direct = t0.elapsed().as_secs_f64() / n as f64 * (z.n * t.n) as f64;
+    println!(
+        "report grid, 25-station offsets hull, direct quadrature at every pose (before), 1 thread: {direct:.1} s (from 1,000 poses), {:.0}x the cylinder's {cylinder:.2} s",
+        direct / cylinder
+    );
+    for threads in [1, 2] {
+        let s = time(&hull, threads);
+        println!(
+            "report grid ({} poses), 25-station offsets hull (SUBOFF), {threads} thread(s): {s:.2} s, {:.1}x the cylinder's {cylinder:.2} s (1 thread)",
+            z.n * t.n,
+            s / cylinder
+        );
+    }
 }
 
 /// A faired robot hull (offsets: a round nose and tail on the report's cylinder) meshed with

@@ -18,10 +18,15 @@
 //! Nothing divides by `cos(theta)` unless the section is partly wet, which needs
 //! `|g| < r |cos(theta)|`, so theta = +-90 degrees (and anything near it) is exact.
 
+mod samples;
+mod section;
+
 use crate::hull::{Hull, Piece};
+pub use samples::AttitudeSamples;
+use samples::Span;
+use section::{bisect, gauss_legendre, segment, Acc, Pose};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
-use std::sync::OnceLock;
 
 /// Displaced volume and centre of buoyancy in the body frame.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -34,72 +39,25 @@ pub struct Buoyancy {
     pub zb: f64,
 }
 
-const GL_N: usize = 20;
-
-/// The 20-point Gauss-Legendre rule mapped to [0, 1].
-fn gauss_legendre() -> &'static [(f64, f64); GL_N] {
-    static NODES: OnceLock<[(f64, f64); GL_N]> = OnceLock::new();
-    NODES.get_or_init(|| {
-        let rule = crate::quadrature::gauss_legendre(GL_N);
-        std::array::from_fn(|i| (0.5 * (1.0 - rule[i].0), 0.5 * rule[i].1))
-    })
-}
-
-/// Moments accumulated over x: `[V, int x A, int S_z]`.
-#[derive(Default, Clone, Copy)]
-struct Acc {
-    v: f64,
-    mx: f64,
-    mz: f64,
-}
-
-struct Pose {
-    s: f64,
-    ca: f64,
-    zsign: f64,
-    z0: f64,
-}
-
-impl Pose {
-    fn g(&self, x: f64) -> f64 {
-        x * self.s - self.z0
-    }
-    /// +1 fully wet, -1 fully dry, 0 partly wet, for a section of radius r at x.
-    fn state(&self, x: f64, r: f64) -> i8 {
-        let g = self.g(x);
-        if g <= -r * self.ca {
-            if g == 0.0 && self.ca == 0.0 {
-                0
-            } else {
-                1
-            }
-        } else if g >= r * self.ca {
-            -1
-        } else {
-            0
-        }
-    }
-}
-
-fn segment(r: f64, h: f64) -> (f64, f64) {
-    if h >= r {
-        return (0.0, 0.0);
-    }
-    if h <= -r {
-        return (PI * r * r, 0.0);
-    }
-    let q = (r * r - h * h).max(0.0);
-    let sq = q.sqrt();
-    let a = r * r * (h / r).clamp(-1.0, 1.0).acos() - h * sq;
-    (a, 2.0 / 3.0 * q * sq)
-}
-
-fn integrate(piece: &Piece, pose: &Pose, a: f64, b: f64, acc: &mut Acc) {
+/// Add the moments of `piece` over `(a, b)` at `pose`; `wet`, when given, are the span's
+/// wet integrals computed beforehand (a whole station interval).
+fn integrate(
+    piece: &Piece,
+    pose: &Pose,
+    (a, b): (f64, f64),
+    wet: Option<(f64, f64)>,
+    acc: &mut Acc,
+) {
     let mid = 0.5 * (a + b);
     let state = pose.state(mid, piece.radius(mid));
     let gl = gauss_legendre();
     match state {
         -1 => {}
+        1 if wet.is_some() => {
+            let (v, mx) = wet.unwrap_or_default();
+            acc.v += v;
+            acc.mx += mx;
+        }
         1 => {
             // pi r^2 is a polynomial of degree <= 6 in x on every piece kind (offsets: cubic
             // radius between the stations cut here): 20-point Gauss is exact.
@@ -139,8 +97,9 @@ fn integrate(piece: &Piece, pose: &Pose, a: f64, b: f64, acc: &mut Acc) {
     }
 }
 
-/// x in (x0, x1) where the waterline touches the section's edge: `g(x) = +- r(x) |cos|`.
-fn crossings(piece: &Piece, pose: &Pose, out: &mut Vec<f64>) {
+/// x in (x0, x1) where the waterline touches the section's edge: `g(x) = +- r(x) |cos|`;
+/// `spans`, when given, are the piece's curved spans sampled at this attitude.
+fn crossings(piece: &Piece, pose: &Pose, out: &mut Vec<f64>, spans: Option<&[Span]>) {
     let (x0, x1) = piece.span();
     let inside = |x: f64| x > x0 && x < x1;
     if piece.is_affine() {
@@ -157,6 +116,10 @@ fn crossings(piece: &Piece, pose: &Pose, out: &mut Vec<f64>) {
                     out.push(x);
                 }
             }
+        }
+    } else if let Some(spans) = spans {
+        for span in spans {
+            samples::sampled_crossings(piece, pose, span, &inside, out);
         }
     } else if let Piece::Offsets { x, .. } = piece {
         // Every station interval is one cubic.
@@ -189,18 +152,7 @@ fn curved_crossings(
                 if fa == 0.0 && inside(xa) {
                     out.push(xa);
                 } else if fa * fb < 0.0 {
-                    let (mut lo, mut hi, mut flo) = (xa, xb, fa);
-                    for _ in 0..80 {
-                        let m = 0.5 * (lo + hi);
-                        let fm = f(m);
-                        if (fm < 0.0) == (flo < 0.0) {
-                            lo = m;
-                            flo = fm;
-                        } else {
-                            hi = m;
-                        }
-                    }
-                    out.push(0.5 * (lo + hi));
+                    out.push(bisect(f, (xa, xb), fa));
                 }
                 xa = xb;
                 fa = fb;
@@ -212,6 +164,36 @@ fn curved_crossings(
 /// Displaced volume and centre of buoyancy of `hull` with CO at depth `z0` (m, down) and
 /// pitch `theta` (rad, nose up), zero roll.
 pub fn submerged(hull: &Hull, z0: f64, theta: f64) -> Buoyancy {
+    submerged_with(hull, z0, theta, None)
+}
+
+/// [`submerged`] at pitch `samples.theta` with the curved pieces' crossing samples of that
+/// attitude computed once ([`AttitudeSamples`]): the same numbers, bit for bit, at a
+/// fraction of the cost when a table sweeps the depths of one attitude.
+pub fn submerged_at(hull: &Hull, samples: &AttitudeSamples, z0: f64) -> Buoyancy {
+    // Wholly wet or dry: the same as the quadrature there, which does not depend on z0.
+    if z0 > samples.bound + 1e-9 {
+        if let Some([volume, xb, zb]) = samples.full {
+            return Buoyancy { volume, xb, zb };
+        }
+    } else if z0 < -samples.bound - 1e-9 {
+        return Buoyancy::default();
+    }
+    submerged_with(hull, z0, samples.theta, Some(samples))
+}
+
+impl AttitudeSamples {
+    /// Sample every curved span of `hull` at pitch `theta` (rad), with its stations' wet
+    /// integrals and the wholly wet buoyancy.
+    pub fn new(hull: &Hull, theta: f64) -> Self {
+        let mut a = AttitudeSamples::sampled(hull, theta);
+        let b = submerged_at(hull, &a, a.bound + 1.0);
+        a.full = Some([b.volume, b.xb, b.zb]);
+        a
+    }
+}
+
+fn submerged_with(hull: &Hull, z0: f64, theta: f64, samples: Option<&AttitudeSamples>) -> Buoyancy {
     let (s, c) = theta.sin_cos();
     let pose = Pose {
         s,
@@ -221,7 +203,7 @@ pub fn submerged(hull: &Hull, z0: f64, theta: f64) -> Buoyancy {
     };
     let mut acc = Acc::default();
     let mut cuts = Vec::with_capacity(4);
-    for piece in &hull.pieces {
+    for (k, piece) in hull.pieces.iter().enumerate() {
         let (x0, x1) = piece.span();
         cuts.clear();
         cuts.push(x0);
@@ -229,12 +211,13 @@ pub fn submerged(hull: &Hull, z0: f64, theta: f64) -> Buoyancy {
             // Every station: between them the radius is one cubic.
             cuts.extend_from_slice(&x[1..x.len() - 1]);
         }
-        crossings(piece, &pose, &mut cuts);
+        crossings(piece, &pose, &mut cuts, samples.map(|a| a.spans(k)));
         cuts.push(x1);
         cuts.sort_by(f64::total_cmp);
         for w in cuts.windows(2) {
             if w[1] > w[0] {
-                integrate(piece, &pose, w[0], w[1], &mut acc);
+                let wet = samples.and_then(|a| a.wet(k, w[0], w[1]));
+                integrate(piece, &pose, (w[0], w[1]), wet, &mut acc);
             }
         }
     }

@@ -1,7 +1,7 @@
 //! The buoyancy lookup table: displaced volume and centre of buoyancy over a grid of depth
 //! `z0` and pitch `theta`, with bilinear interpolation and saturation outside the grid.
 
-use crate::hydrostatics::{submerged, Buoyancy};
+use crate::hydrostatics::{submerged_at, AttitudeSamples, Buoyancy};
 
 use crate::hull::Hull;
 use serde::{Deserialize, Serialize};
@@ -94,10 +94,58 @@ pub struct MeshSource {
     pub volume_m3: f64,
 }
 
+/// The buoyancy at every depth of `z0` for each attitude `computed` (indices into
+/// `theta_deg`), attitude `j` on thread `j % threads`.
+fn columns(
+    hull: &Hull,
+    z0: GridAxis,
+    theta_deg: GridAxis,
+    computed: &[usize],
+    threads: usize,
+) -> Vec<(usize, Vec<Buoyancy>)> {
+    let threads = threads.clamp(1, computed.len().max(1));
+    let column = |j: usize| -> Vec<Buoyancy> {
+        let samples = AttitudeSamples::new(hull, theta_deg.at(j).to_radians());
+        (0..z0.n)
+            .map(|i| submerged_at(hull, &samples, z0.at(i)))
+            .collect()
+    };
+    if threads == 1 {
+        return computed.iter().map(|&j| (j, column(j))).collect();
+    }
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..threads)
+            .map(|t| {
+                let column = &column;
+                scope.spawn(move || {
+                    computed
+                        .iter()
+                        .skip(t)
+                        .step_by(threads)
+                        .map(|&j| (j, column(j)))
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().expect("a table thread panicked"))
+            .collect()
+    })
+}
+
 impl BuoyancyTable {
-    /// Fill a table by quadrature. For a fore/aft symmetric hull only theta >= 0 is computed
-    /// and mirrored (V and z_B even in theta, x_B odd), which the `method` says.
+    /// Fill a table by quadrature on one thread; see [`BuoyancyTable::compute_threads`].
     pub fn compute(hull: &Hull, z0: GridAxis, theta_deg: GridAxis) -> Self {
+        Self::compute_threads(hull, z0, theta_deg, 1)
+    }
+
+    /// Fill a table by quadrature, the attitudes shared among `threads` threads (the numbers
+    /// do not depend on how many). Per attitude the curved pieces' crossing samples are
+    /// taken once and every depth swept with them ([`crate::hydrostatics::submerged_at`], bit for
+    /// bit the direct quadrature). For a fore/aft symmetric hull only theta >= 0 is computed
+    /// and mirrored (V and z_B even in theta, x_B odd), which the `method` says.
+    pub fn compute_threads(hull: &Hull, z0: GridAxis, theta_deg: GridAxis, threads: usize) -> Self {
         let nt = theta_deg.n;
         let mut volume = vec![0.0; z0.n * nt];
         let mut xb = vec![0.0; z0.n * nt];
@@ -120,11 +168,12 @@ impl BuoyancyTable {
             })
             .collect();
         let used_symmetry = src.iter().any(Option::is_some);
-        // Computed columns first, then the mirrored ones.
-        for j in (0..nt).filter(|&j| src[j].is_none()) {
-            let t = theta_deg.at(j).to_radians();
-            for i in 0..z0.n {
-                let b = submerged(hull, z0.at(i), t);
+        // Computed columns first (attitude j goes to thread j % threads), then the mirrored
+        // ones.
+        let computed: Vec<usize> = (0..nt).filter(|&j| src[j].is_none()).collect();
+        let columns = columns(hull, z0, theta_deg, &computed, threads);
+        for (j, col) in columns {
+            for (i, b) in col.into_iter().enumerate() {
                 let idx = i * nt + j;
                 volume[idx] = b.volume;
                 xb[idx] = b.xb;

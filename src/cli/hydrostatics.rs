@@ -27,7 +27,12 @@ pub(super) fn buoyancy(a: &BuoyancyArgs) -> crate::Result<()> {
     } else {
         tables::default_axes(&h)
     };
-    let table = hydrosim::table::BuoyancyTable::compute(&h, z, t);
+    let threads = a.threads.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    });
+    let table = hydrosim::table::BuoyancyTable::compute_threads(&h, z, t, threads);
     let json = output.unwrap_or_else(|| {
         Layout::default().tables().join(format!(
             "buoyancy-{}{}.json",
@@ -306,7 +311,8 @@ pub struct BuoyancyArgs {
     /// Heel axis for a mesh: start, end and step in degrees (default: heel 0 only).
     #[arg(long, num_args = 3, value_names = ["START", "END", "STEP"], allow_hyphen_values = true, requires = "stl")]
     pub heel_deg: Option<Vec<f64>>,
-    /// Threads for a mesh table (default: all cores).
+    /// Threads for the table, hull or mesh (default: all cores; the numbers do not depend
+    /// on it).
     #[arg(long)]
     pub threads: Option<usize>,
     /// Output JSON (default: reports/tables/buoyancy-<hull or mesh>.json; the CSV goes

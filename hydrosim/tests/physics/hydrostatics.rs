@@ -491,3 +491,51 @@ fn the_darpa_suboff_bare_hull_as_offsets_has_its_published_wetted_surface() {
     assert!((full.xb - m / v).abs() < 1e-4, "{} vs {}", full.xb, m / v);
     assert!(full.zb.abs() < 1e-12);
 }
+
+#[test]
+fn a_table_of_an_offsets_hull_is_the_direct_quadrature_on_any_thread_count() {
+    // The SUBOFF bare hull at 25 stations, an asymmetric body (no mirroring), over depths
+    // from dry to wet and pitches -90 to 90 degrees: the table's per-attitude sweep with its
+    // crossing samples and its stations' wet integrals gives what `submerged` gives pose by
+    // pose to rounding (the wet integrals are summed before they are added), and the same
+    // bits on 1 and 3 threads.
+    const FT: f64 = 0.3048;
+    let len = 14.291667;
+    let st: Vec<f64> = (0..25).map(|k| len * k as f64 / 24.0).collect();
+    let mid = 0.5 * len * FT;
+    let hull = Hull {
+        name: "suboff-25".into(),
+        pieces: vec![Piece::Offsets {
+            x: st.iter().rev().map(|s| mid - s * FT).collect(),
+            r: st.iter().rev().map(|&s| suboff_radius_ft(s) * FT).collect(),
+            file: None,
+        }],
+    };
+    assert!(!hull.is_fore_aft_symmetric());
+    let z = hydrosim::table::GridAxis::new(-2.3, 2.3, 0.05);
+    let t = hydrosim::table::GridAxis::new(-90.0, 90.0, 7.5);
+    let one = hydrosim::table::BuoyancyTable::compute_threads(&hull, z, t, 1);
+    let three = hydrosim::table::BuoyancyTable::compute_threads(&hull, z, t, 3);
+    assert_eq!(one, three);
+    let mut partly = 0;
+    for i in 0..z.n {
+        for j in 0..t.n {
+            let b = submerged(&hull, z.at(i), t.at(j).to_radians());
+            let k = i * t.n + j;
+            let close = |a: f64, b: f64, scale: f64| (a - b).abs() <= 1e-13 * scale;
+            assert!(
+                close(one.volume[k], b.volume, total_volume(&hull))
+                    && close(one.xb[k], b.xb, 2.2)
+                    && close(one.zb[k], b.zb, 0.26),
+                "z0 {} theta {}: {:?} against {b:?}",
+                z.at(i),
+                t.at(j),
+                (one.volume[k], one.xb[k], one.zb[k])
+            );
+            if b.volume > 0.0 && b.volume < 0.999 * total_volume(&hull) {
+                partly += 1;
+            }
+        }
+    }
+    assert!(partly > 500, "{partly} partly wet poses");
+}

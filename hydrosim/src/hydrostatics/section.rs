@@ -1,0 +1,97 @@
+//! The pieces of the section quadrature that the direct quadrature and the per-attitude
+//! samples share: the Gauss-Legendre rule, the pose, the circular segment, the wet
+//! integrals of a span and the bisection of a crossing.
+
+use crate::hull::Piece;
+use std::f64::consts::PI;
+use std::sync::OnceLock;
+
+pub(super) const GL_N: usize = 20;
+
+/// The 20-point Gauss-Legendre rule mapped to [0, 1].
+pub(super) fn gauss_legendre() -> &'static [(f64, f64); GL_N] {
+    static NODES: OnceLock<[(f64, f64); GL_N]> = OnceLock::new();
+    NODES.get_or_init(|| {
+        let rule = crate::quadrature::gauss_legendre(GL_N);
+        std::array::from_fn(|i| (0.5 * (1.0 - rule[i].0), 0.5 * rule[i].1))
+    })
+}
+
+/// Moments accumulated over x: `[V, int x A, int S_z]`.
+#[derive(Default, Clone, Copy)]
+pub(super) struct Acc {
+    pub(super) v: f64,
+    pub(super) mx: f64,
+    pub(super) mz: f64,
+}
+
+pub(super) struct Pose {
+    pub(super) s: f64,
+    pub(super) ca: f64,
+    pub(super) zsign: f64,
+    pub(super) z0: f64,
+}
+
+impl Pose {
+    pub(super) fn g(&self, x: f64) -> f64 {
+        x * self.s - self.z0
+    }
+    /// +1 fully wet, -1 fully dry, 0 partly wet, for a section of radius r at x.
+    pub(super) fn state(&self, x: f64, r: f64) -> i8 {
+        let g = self.g(x);
+        if g <= -r * self.ca {
+            if g == 0.0 && self.ca == 0.0 {
+                0
+            } else {
+                1
+            }
+        } else if g >= r * self.ca {
+            -1
+        } else {
+            0
+        }
+    }
+}
+
+pub(super) fn segment(r: f64, h: f64) -> (f64, f64) {
+    if h >= r {
+        return (0.0, 0.0);
+    }
+    if h <= -r {
+        return (PI * r * r, 0.0);
+    }
+    let q = (r * r - h * h).max(0.0);
+    let sq = q.sqrt();
+    let a = r * r * (h / r).clamp(-1.0, 1.0).acos() - h * sq;
+    (a, 2.0 / 3.0 * q * sq)
+}
+
+/// The wet integrals `(int pi r^2 dx, int x pi r^2 dx)` of `piece` over `(a, b)` by the
+/// 20-point rule (exact: a polynomial of degree <= 6 between stations).
+pub(super) fn wet_integrals(piece: &Piece, a: f64, b: f64) -> (f64, f64) {
+    let mut acc = Acc::default();
+    for &(t, w) in gauss_legendre().iter() {
+        let x = a + (b - a) * t;
+        let r = piece.radius(x);
+        let da = PI * r * r * w * (b - a);
+        acc.v += da;
+        acc.mx += x * da;
+    }
+    (acc.v, acc.mx)
+}
+
+/// Bisection of `f` between `(lo, hi)` where it changes sign (`flo = f(lo)`), to the last
+/// bits: the crossing.
+pub(super) fn bisect(f: impl Fn(f64) -> f64, (mut lo, mut hi): (f64, f64), mut flo: f64) -> f64 {
+    for _ in 0..80 {
+        let m = 0.5 * (lo + hi);
+        let fm = f(m);
+        if (fm < 0.0) == (flo < 0.0) {
+            lo = m;
+            flo = fm;
+        } else {
+            hi = m;
+        }
+    }
+    0.5 * (lo + hi)
+}
