@@ -190,3 +190,127 @@ fn roddy_angle_of_attack_series_config1_gives_the_least_squares_derivatives() {
         ],
     );
 }
+
+/// A small seeded generator of standard normal numbers (xorshift64* and Box-Muller).
+struct Normal(u64);
+
+impl Normal {
+    fn uniform(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        ((self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    }
+    fn sample(&mut self) -> f64 {
+        let (a, b) = (self.uniform(), self.uniform());
+        (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
+    }
+}
+
+/// Write a rotating-arm-only batch (yaw rates +-0.05 to +-0.3 rad/s at 0.6 and 1.2 m/s, no
+/// single-axis runs) in body axes about CO, from the total-force model
+/// `Y = Y0 + Y_ur u r`, `N = N0 + N_ur u r`, `K = K0 + K_ur u r`,
+/// `X = X_uu u|u| + X_rr r^2`, each value with normal noise of 0.5 % of it plus 4 mN
+/// (2 mN m); Z and M are 0 plus noise.
+fn rotating_arm_batch(dir: &std::path::Path, truth: &[f64; 8], seed: u64) {
+    let [y0, y_ur, n0, n_ur, k0, k_ur, x_uu, x_rr] = *truth;
+    let mut rng = Normal(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1);
+    std::fs::create_dir_all(dir.join("runs")).unwrap();
+    let mut manifest = String::from("file,rudder_deg,axis,direction,speed_mps,yaw_rate_rad_s\n");
+    for (k, u) in [0.6, 1.2].into_iter().enumerate() {
+        for (j, r) in [
+            -0.3, -0.25, -0.2, -0.15, -0.1, -0.05, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3,
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let tau = [
+                x_uu * u * u + x_rr * r * r,
+                y0 + y_ur * u * r,
+                0.0,
+                k0 + k_ur * u * r,
+                0.0,
+                n0 + n_ur * u * r,
+            ];
+            let noisy: Vec<f64> = tau
+                .iter()
+                .enumerate()
+                .map(|(c, v)| {
+                    let floor = if c < 3 { 0.004 } else { 0.002 };
+                    v + (0.005 * v.abs() + floor) * rng.sample()
+                })
+                .collect();
+            let name = format!("runs/arm_{k}_{j}-rfile.out");
+            let mut text = String::from(
+                "\"arm\"\n\"Iteration\" \"fx etc..\"\n(\"Iteration\" \"fx\" \"fy\" \"fz\" \"mx\" \"my\" \"mz\")\n",
+            );
+            for it in 1..=60 {
+                let row: Vec<String> = noisy.iter().map(|v| format!("{v:.12e}")).collect();
+                text.push_str(&format!("{it} {}\n", row.join(" ")));
+            }
+            std::fs::write(dir.join(&name), text).unwrap();
+            manifest.push_str(&format!("{name},0,x,+,{u},{r}\n"));
+        }
+    }
+    std::fs::write(dir.join("cases.csv"), manifest).unwrap();
+    std::fs::write(
+        dir.join("batch.toml"),
+        "density_kg_m3 = 1025.0\nvelocity = \"body\"\n\n[frame]\nbody_x = \"+x\"\nbody_y = \"+y\"\nbody_z = \"+z\"\ncfd_origin_m = [0.0, 0.0, 0.0]\n\n[moments]\ncentre_m = [0.0, 0.0, 0.0]\n\n[convergence]\nwindow_fraction = 1.0\n\n[grid]\nrudder_deg = []\n",
+    )
+    .unwrap();
+}
+
+#[test]
+fn a_rotating_arm_only_batch_gives_its_known_derivatives_with_calibrated_errors() {
+    // 50 seeds (release) of a rotating-arm series with no single-axis runs: Y_ur, N_ur,
+    // K_ur and the offsets recovered within 3 % (the lift terms) on every seed, and the
+    // standard errors calibrated over all of them. With 24 runs and 2 terms a term's error
+    // over its standard error is Student's t with 22 degrees of freedom: within 1 se
+    // 0.672, within 2 se 0.942.
+    let truth = [0.05, 12.0, -0.02, -4.5, 0.01, 0.3, -2.0, -6.0];
+    let seeds = if cfg!(debug_assertions) { 8 } else { 50 };
+    let mut z = Vec::new();
+    for seed in 0..seeds {
+        let dir = tempfile::tempdir().unwrap();
+        rotating_arm_batch(dir.path(), &truth, seed);
+        let b = batch::load(dir.path()).unwrap();
+        let (f, summary) = fit::fit_batch(&b).unwrap();
+        assert!(summary.excluded.is_empty(), "{:?}", summary.excluded);
+        let m = f.manoeuvring.as_ref().unwrap();
+        let pf = m.plane(Plane::Horizontal).unwrap();
+        assert_eq!(pf.form, ModelForm::Total);
+        for (c, k) in [
+            (ForceComponent::Y, 0),
+            (ForceComponent::N, 2),
+            (ForceComponent::K, 4),
+        ] {
+            let d = pf.fit_of(c).unwrap();
+            assert!(d.dropped.is_empty(), "seed {seed} {c:?}: {:?}", d.dropped);
+            let (off, off_se) = d.get(Regressor::Offset).unwrap();
+            let (lift, lift_se) = d.get(Regressor::UR).unwrap();
+            assert!(
+                (lift - truth[k + 1]).abs() < 0.03 * truth[k + 1].abs(),
+                "seed {seed} {c:?}: {lift} against {}",
+                truth[k + 1]
+            );
+            z.push(((off - truth[k]) / off_se).abs());
+            z.push(((lift - truth[k + 1]) / lift_se).abs());
+        }
+    }
+    let n = z.len() as f64;
+    let within = |c: f64| z.iter().filter(|&&v| v <= c).count() as f64 / n;
+    let max = z.iter().copied().fold(0.0, f64::max);
+    eprintln!(
+        "rotating arm, {seeds} seeds: {} terms, within 1 se {:.3}, within 2 se {:.3}, max {max:.2}",
+        z.len(),
+        within(1.0),
+        within(2.0)
+    );
+    if seeds >= 50 {
+        // 3 binomial standard deviations of n / 2 independent pairs.
+        let band = |p: f64| 3.0 * (p * (1.0 - p) / (n / 2.0)).sqrt();
+        assert!((within(1.0) - 0.672).abs() < band(0.672), "{}", within(1.0));
+        assert!((within(2.0) - 0.942).abs() < band(0.942), "{}", within(2.0));
+        assert!(max < 5.0, "{max}");
+    }
+}

@@ -335,22 +335,7 @@ impl BatchConfig {
                 c.tolerance, c.max_uncertainty
             ));
         }
-        let f = &self.fit;
-        if !(f.outlier_alpha > 0.0
-            && f.outlier_alpha < 1.0
-            && f.noise_alpha > 0.0
-            && f.noise_alpha < 1.0
-            && f.consistency_alpha > 0.0
-            && f.consistency_alpha < 1.0)
-            || f.min_points < 3
-            || f.outlier_min_deviation.is_nan()
-            || f.outlier_min_deviation < 0.0
-        {
-            return bad(
-                "fit: alphas must be in (0, 1), min_points at least 3, outlier_min_deviation >= 0"
-                    .into(),
-            );
-        }
+        validate_fit(&self.fit, path)?;
         if !(c.trend_alpha > 0.0 && c.trend_alpha < 1.0) {
             return bad(format!(
                 "convergence.trend_alpha must be in (0, 1), found {}",
@@ -455,4 +440,32 @@ impl BatchConfig {
             origin: f.cfd_origin_m,
         })
     }
+}
+
+/// The `[fit]` settings' domains.
+fn validate_fit(f: &crate::fit::config::FitConfig, path: &Path) -> Result<()> {
+    let bad = |m: String| Err(Error::invalid(path, None, m));
+    if !(f.outlier_alpha > 0.0
+        && f.outlier_alpha < 1.0
+        && f.noise_alpha > 0.0
+        && f.noise_alpha < 1.0
+        && f.consistency_alpha > 0.0
+        && f.consistency_alpha < 1.0)
+        || f.min_points < 3
+        || f.outlier_min_deviation.is_nan()
+        || f.outlier_min_deviation < 0.0
+    {
+        return bad(
+            "fit: alphas must be in (0, 1), min_points at least 3, outlier_min_deviation >= 0"
+                .into(),
+        );
+    }
+    if let Some(l) = f.prime_length_m {
+        if !(l.is_finite() && l > 0.0 && l <= 1000.0) {
+            return bad(format!(
+                "fit.prime_length_m must be a length in metres in (0, 1000], found {l}"
+            ));
+        }
+    }
+    Ok(())
 }

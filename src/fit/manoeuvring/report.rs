@@ -1,6 +1,6 @@
 //! The fit report's section on the manoeuvring derivatives.
 
-use hydrosim::coefficients::manoeuvring::{DerivativeFit, Manoeuvring, ModelForm};
+use hydrosim::coefficients::manoeuvring::{DerivativeFit, Manoeuvring, ModelForm, Regressor};
 use std::fmt::Write as _;
 
 /// Flags of one component's fit, for the table.
@@ -111,26 +111,7 @@ pub fn markdown_section(m: &Manoeuvring) -> String {
             "incomplete (a translation and a rotation run kind are both needed for the force and the moment): the simulator keeps the analytic lift in this plane"
         };
         let _ = writeln!(s, "### {} plane: {used}\n", p.plane.name());
-        let _ = writeln!(
-            s,
-            "| component | term | value | std error | unit | runs | chi2/dof | flags |\n|---|---|---:|---:|---|---:|---:|---|"
-        );
-        for d in &p.fits {
-            for (k, t) in d.terms.iter().enumerate() {
-                let chi2 = d.chi2_dof.map_or("-".into(), |c| format!("{c:.2}"));
-                let _ = writeln!(
-                    s,
-                    "| {} | {} | {:.5} | {:.5} | {} | {} | {chi2} | {} |",
-                    d.component.name(),
-                    t.name(),
-                    d.values[k],
-                    d.std_error[k],
-                    t.unit(d.component),
-                    d.n_points,
-                    flags(d)
-                );
-            }
-        }
+        s.push_str(&term_table(p));
         s.push('\n');
         let tests: Vec<String> = p
             .fits
@@ -166,5 +147,45 @@ pub fn markdown_section(m: &Manoeuvring) -> String {
         }
     }
     s.push_str(&prime_section(m));
+    s
+}
+
+/// The table of a plane's fitted terms with their standard errors, units and flags.
+fn term_table(p: &hydrosim::coefficients::manoeuvring::PlaneFit) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "| component | term | value | std error | unit | runs | chi2/dof | flags |\n|---|---|---:|---:|---|---:|---:|---|"
+    );
+    for d in &p.fits {
+        for (k, t) in d.terms.iter().enumerate() {
+            let chi2 = d.chi2_dof.map_or("-".into(), |c| format!("{c:.2}"));
+            // The offset's own test: t = value / standard error, two-sided 5 %.
+            let offset = (*t == Regressor::Offset).then(|| {
+                let z = d.values[k] / d.std_error[k];
+                let verdict = if z.abs() > 1.96 {
+                    "significant"
+                } else {
+                    "not significant"
+                };
+                format!("offset t = {z:.1}, {verdict} at 5 %")
+            });
+            let _ = writeln!(
+                s,
+                "| {} | {} | {:.5} | {:.5} | {} | {} | {chi2} | {} |",
+                d.component.name(),
+                t.name(),
+                d.values[k],
+                d.std_error[k],
+                t.unit(d.component),
+                d.n_points,
+                offset
+                    .into_iter()
+                    .chain(Some(flags(d)).filter(|f| !f.is_empty()))
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            );
+        }
+    }
     s
 }
