@@ -421,7 +421,16 @@ pub(super) fn extract(
         stats: stats.map(Option::unwrap_or_default),
         rel_half_range: verdict.rel_half_range,
         rel_drift: verdict.rel_drift,
-        rel_uncertainty: verdict.rel_uncertainty,
+        // After `status_of`: an unchecked or uncertain print's bound is its uncertainty.
+        rel_uncertainty: stats
+            .iter()
+            .enumerate()
+            .filter_map(|(c, st)| {
+                let scale =
+                    [verdict.f_scale, verdict.m_scale][ForceComponent::ALL[c].kind().index()];
+                st.map(|st| st.uncertainty / scale)
+            })
+            .fold(verdict.rel_uncertainty, f64::max),
         status,
         notes,
     })
