@@ -176,6 +176,23 @@ pub fn window_stats_by(
         s.span_start = span;
         s.drift = drift;
         s.trend_t = t;
+        // A window shorter than an oscillation that persists over the span sees a part of
+        // one period: its mean is off the span's by about the amplitude, and its own spread
+        // does not show it. That difference (beyond what the span's mean is itself unsure
+        // of) is a part of the window mean's uncertainty.
+        if span < start {
+            let ys = &y[span..n_all];
+            let mean = ys.iter().sum::<f64>() / ys.len() as f64;
+            let sd = (ys.iter().map(|v| (v - mean).powi(2)).sum::<f64>()
+                / (ys.len() - 1).max(1) as f64)
+                .sqrt();
+            let se_span = standard_error_of_mean(ys, sd);
+            let gap = ((s.mean - mean).abs() - se_span).max(0.0);
+            if gap > 0.0 {
+                s.transient = s.transient.hypot(gap);
+                s.uncertainty = s.uncertainty.hypot(gap);
+            }
+        }
     } else {
         s.span_start = start;
     }

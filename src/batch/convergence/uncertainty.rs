@@ -88,7 +88,8 @@ pub const BATCHES: [usize; 4] = [30, 20, 15, 10];
 /// the most batches (30, 20, 15 or 10, each of at least 3 samples) whose means are nearly
 /// uncorrelated (lag-1 autocorrelation below 0.3: the batches are longer than the history's
 /// correlation time and its oscillation's period), and never below the white-noise value
-/// `std / sqrt(n)`; windows too short for 10 such batches use the effective sample size of
+/// `std / sqrt(n)`; when even 10 batches are correlated, at least the value from the
+/// effective sample size; windows too short for 10 batches use the effective sample size of
 /// [`effective_samples`]. Batch means is used because an oscillation averages out over a
 /// batch of a few periods, so that its mean's error falls as 1/n, which an effective sample
 /// size from the autocorrelation overstates (about 4 times for 40-iteration periods over 400
@@ -110,10 +111,20 @@ pub fn standard_error_of_mean(y: &[f64], std: f64) -> f64 {
         let d: Vec<f64> = means.iter().map(|v| v - m).collect();
         let c0: f64 = d.iter().map(|v| v * v).sum();
         let c1: f64 = d.windows(2).map(|w| w[0] * w[1]).sum();
-        let uncorrelated = c0 <= 0.0 || c1 / c0 < 0.3;
-        if uncorrelated || b == BATCHES[BATCHES.len() - 1] {
-            let var = c0 / (b - 1) as f64;
+        let c2: f64 = d.windows(3).map(|w| w[0] * w[2]).sum();
+        // An oscillation of about four batches per period passes the lag-1 test (its lag-1
+        // autocorrelation is near 0) and shows as a strongly negative lag 2.
+        let uncorrelated = c0 <= 0.0 || (c1 / c0 < 0.3 && c2 / c0 > -0.5);
+        let var = c0 / (b - 1) as f64;
+        if uncorrelated {
             return (var / b as f64).sqrt().max(white);
+        }
+        if b == BATCHES[BATCHES.len() - 1] {
+            // Even ten batches are shorter than the correlation time (a slow oscillation,
+            // a few periods in the window): neither estimate can be trusted alone, and the
+            // larger is taken.
+            let ess = std / effective_samples(y).sqrt();
+            return (var / b as f64).sqrt().max(white).max(ess);
         }
     }
     std / effective_samples(y).sqrt()
