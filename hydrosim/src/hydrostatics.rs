@@ -24,7 +24,7 @@ mod section;
 use crate::hull::{Hull, Piece};
 pub use samples::AttitudeSamples;
 use samples::Span;
-use section::{bisect, gauss_legendre, segment, Acc, Pose};
+use section::{gauss_legendre, segment, Acc, Pose};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -140,24 +140,18 @@ fn curved_crossings(
     inside: &dyn Fn(f64) -> bool,
     out: &mut Vec<f64>,
 ) {
-    {
-        const N: usize = 48;
-        for sg in [1.0, -1.0] {
-            let f = |x: f64| pose.g(x) - sg * piece.radius(x) * pose.ca;
-            let mut xa = x0;
-            let mut fa = f(xa);
-            for k in 1..=N {
-                let xb = x0 + (x1 - x0) * k as f64 / N as f64;
-                let fb = f(xb);
-                if fa == 0.0 && inside(xa) {
-                    out.push(xa);
-                } else if fa * fb < 0.0 {
-                    out.push(bisect(f, (xa, xb), fa));
-                }
-                xa = xb;
-                fa = fb;
-            }
-        }
+    for sg in [1.0, -1.0] {
+        let f = |x: f64| pose.g(x) - sg * piece.radius(x) * pose.ca;
+        let n = section::SCAN_N as f64;
+        let sample = |k: usize| {
+            let x = if k == 0 {
+                x0
+            } else {
+                x0 + (x1 - x0) * k as f64 / n
+            };
+            (x, f(x))
+        };
+        section::scan(sample, f, inside, out);
     }
 }
 

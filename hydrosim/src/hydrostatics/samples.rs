@@ -6,11 +6,8 @@
 //! the direct scan, when it does not: the results are bit for bit those of
 //! [`super::submerged`].
 
-use super::section::{bisect, wet_integrals, Pose};
+use super::section::{scan, wet_integrals, Pose, SCAN_N as N};
 use crate::hull::{Hull, Piece};
-
-/// Intervals per span, as the direct scan.
-const N: usize = 48;
 
 /// One curved span at one attitude: its sample abscissae and radii, and per sign of the
 /// crossing condition the range of `x s -+ r |cos|` over the samples.
@@ -144,17 +141,7 @@ pub(super) fn sampled_crossings(
             continue;
         }
         let f = |x: f64| pose.g(x) - sg * piece.radius(x) * pose.ca;
-        let fk = |k: usize| pose.g(span.x[k]) - sg * span.r[k] * pose.ca;
-        let (mut xa, mut fa) = (span.x[0], fk(0));
-        for k in 1..=N {
-            let (xb, fb) = (span.x[k], fk(k));
-            if fa == 0.0 && inside(xa) {
-                out.push(xa);
-            } else if fa * fb < 0.0 {
-                out.push(bisect(f, (xa, xb), fa));
-            }
-            xa = xb;
-            fa = fb;
-        }
+        let sample = |k: usize| (span.x[k], pose.g(span.x[k]) - sg * span.r[k] * pose.ca);
+        scan(sample, f, inside, out);
     }
 }

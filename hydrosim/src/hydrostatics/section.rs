@@ -95,3 +95,28 @@ pub(super) fn bisect(f: impl Fn(f64) -> f64, (mut lo, mut hi): (f64, f64), mut f
     }
     0.5 * (lo + hi)
 }
+
+/// Samples per span of the crossing scan.
+pub(super) const SCAN_N: usize = 48;
+
+/// The crossings of `f` found by scanning its samples `sample(k) = (x_k, f(x_k))`,
+/// `k = 0..=SCAN_N`: a sample at exactly 0 (inside the piece) or a sign change between two,
+/// refined by bisection of `f`.
+pub(super) fn scan(
+    sample: impl Fn(usize) -> (f64, f64),
+    f: impl Fn(f64) -> f64,
+    inside: &dyn Fn(f64) -> bool,
+    out: &mut Vec<f64>,
+) {
+    let (mut xa, mut fa) = sample(0);
+    for k in 1..=SCAN_N {
+        let (xb, fb) = sample(k);
+        if fa == 0.0 && inside(xa) {
+            out.push(xa);
+        } else if fa * fb < 0.0 {
+            out.push(bisect(&f, (xa, xb), fa));
+        }
+        xa = xb;
+        fa = fb;
+    }
+}
