@@ -80,17 +80,52 @@ pub(super) fn wet_integrals(piece: &Piece, a: f64, b: f64) -> (f64, f64) {
     (acc.v, acc.mx)
 }
 
-/// Bisection of `f` between `(lo, hi)` where it changes sign (`flo = f(lo)`), to the last
-/// bits: the crossing.
-pub(super) fn bisect(f: impl Fn(f64) -> f64, (mut lo, mut hi): (f64, f64), mut flo: f64) -> f64 {
-    for _ in 0..80 {
-        let m = 0.5 * (lo + hi);
+/// The crossing of `f` between `(lo, hi)` where it changes sign (`flo = f(lo)`), to the
+/// last bits: regula falsi with the Illinois correction (the stale end's value halved), so
+/// that the bracket always holds the root and shrinks superlinearly on a smooth `f`, with a
+/// bisection step whenever an interpolation step would not halve the bracket twice in a row.
+pub(super) fn bisect(f: impl Fn(f64) -> f64, (mut lo, mut hi): (f64, f64), flo: f64) -> f64 {
+    let (mut fa, mut fb) = (flo, f(hi));
+    if fb == 0.0 {
+        return hi;
+    }
+    let mut side = 0i8;
+    let mut width = hi - lo;
+    for k in 0..200 {
+        let w = hi - lo;
+        if w.abs() <= 4.0 * f64::EPSILON * lo.abs().max(hi.abs()).max(f64::MIN_POSITIVE) {
+            break;
+        }
+        // Interpolate, or bisect every third step when the bracket did not halve.
+        let interpolated = lo - fa * w / (fb - fa);
+        let m = if k % 3 == 2 && w.abs() > 0.5 * width.abs()
+            || !(interpolated > lo.min(hi) && interpolated < lo.max(hi))
+        {
+            0.5 * (lo + hi)
+        } else {
+            interpolated
+        };
+        if k % 3 == 2 {
+            width = w;
+        }
         let fm = f(m);
-        if (fm < 0.0) == (flo < 0.0) {
+        if fm == 0.0 {
+            return m;
+        }
+        if (fm < 0.0) == (fa < 0.0) {
             lo = m;
-            flo = fm;
+            fa = fm;
+            if side == -1 {
+                fb *= 0.5;
+            }
+            side = -1;
         } else {
             hi = m;
+            fb = fm;
+            if side == 1 {
+                fa *= 0.5;
+            }
+            side = 1;
         }
     }
     0.5 * (lo + hi)
