@@ -160,11 +160,14 @@ pub(super) fn scan(
 mod tests {
     use super::bisect;
 
+    /// A function, its bracket and its root.
+    type Case<'a> = (&'a dyn Fn(f64) -> f64, (f64, f64), f64);
+
     #[test]
     fn the_crossing_is_found_to_the_last_bits_inside_its_bracket() {
         // Smooth, steep at one end, and with a square-root kink: the cube root of 2, a
         // crossing of x^8 - 1e-8, and sqrt(x - 0.3) - 0.1 (root 0.31).
-        let cases: [(&dyn Fn(f64) -> f64, (f64, f64), f64); 3] = [
+        let cases: [Case; 3] = [
             (&|x: f64| x * x * x - 2.0, (0.0, 2.0), 2f64.cbrt()),
             (&|x: f64| x.powi(8) - 1e-8, (0.0, 1.0), 1e-1),
             (&|x: f64| (x - 0.3).max(0.0).sqrt() - 0.1, (0.0, 1.0), 0.31),
