@@ -49,33 +49,6 @@ fn main() {
     );
 }
 
-/// The DARPA SUBOFF bare hull's radius, ft, at `x` ft from the nose (Groves, Huang and
-/// Chang 1989, DTRC/SHD-1298-01, Table 1).
-fn suboff_radius_ft(x: f64) -> f64 {
-    const RMAX: f64 = 5.0 / 6.0;
-    if x <= 3.333333 {
-        let a = 0.3 * x - 1.0;
-        let p = 1.126395101 * x * a.powi(4) + 0.442874707 * x * x * a.powi(3) + 1.0
-            - a.powi(4) * (1.2 * x + 1.0);
-        RMAX * p.max(0.0).powf(1.0 / 2.1)
-    } else if x <= 10.645833 {
-        RMAX
-    } else if x <= 13.979167 {
-        let (rh, k0, k1) = (0.1175, 10.0, 44.6244);
-        let xi: f64 = (13.979167 - x) / 3.333333;
-        let p = rh * rh
-            + rh * k0 * xi.powi(2)
-            + (20.0 - 20.0 * rh * rh - 4.0 * rh * k0 - k1 / 3.0) * xi.powi(3)
-            + (-45.0 + 45.0 * rh * rh + 6.0 * rh * k0 + k1) * xi.powi(4)
-            + (36.0 - 36.0 * rh * rh - 4.0 * rh * k0 - k1) * xi.powi(5)
-            + (-10.0 + 10.0 * rh * rh + rh * k0 + k1 / 3.0) * xi.powi(6);
-        RMAX * p.max(0.0).sqrt()
-    } else {
-        let u = 3.2 * x - 44.733333;
-        0.1175 * RMAX * (1.0 - u * u).max(0.0).sqrt()
-    }
-}
-
 /// The report's grid (depth 0 to 6 m at 1 mm, pitch 0 to 90 degrees) for an offsets hull of
 /// 25 stations (the SUBOFF body) and for the report's cylinder, in the same run.
 fn offsets_hull_table() {
@@ -88,7 +61,11 @@ fn offsets_hull_table() {
         name: "suboff-25".into(),
         pieces: vec![Piece::Offsets {
             x: st.iter().rev().map(|s| mid - s * FT).collect(),
-            r: st.iter().rev().map(|&s| suboff_radius_ft(s) * FT).collect(),
+            r: st
+                .iter()
+                .rev()
+                .map(|&s| hydrosim::hull::suboff_radius_ft(s) * FT)
+                .collect(),
             file: None,
         }],
     };
@@ -99,17 +76,10 @@ fn offsets_hull_table() {
         t0.elapsed().as_secs_f64()
     };
     let cylinder = time(&Hull::default(), 1);
-    // Before: the direct quadrature at every pose (1,000 poses spread over the grid).
-    let n = 1000;
-    let t0 = Instant::now();
-    let mut acc = 0.0;
-    for k in 0..n {
-        let idx = k * (z.n * t.n / n);
-        let (i, j) = (idx / t.n, idx % t.n);
-        acc += hydrosim::hydrostatics::submerged(&hull, z.at(i), t.at(j).to_radians()).volume;
-    }
-    std::hint::black_box(acc);
-    let direct = t0.elapsed().as_secs_f64() / n as f64 * (z.n * t.n) as f64;
+    // Before: the direct quadrature at every pose (timed on 1,000 poses spread over the grid).
+    let direct = per_pose_over_grid(z, t, |z0, theta| {
+        hydrosim::hydrostatics::submerged(&hull, z0, theta).volume
+    }) * (z.n * t.n) as f64;
     println!(
         "report grid, 25-station offsets hull, direct quadrature at every pose (before), 1 thread: {direct:.1} s (from 1,000 poses), {:.0}x the cylinder's {cylinder:.2} s",
         direct / cylinder
@@ -217,21 +187,17 @@ fn direct_clipping(
 ) {
     use hydrofit::tables::mesh::{clip, Pose};
     // Direct clipping: 1,000 poses spread over the grid (every 546th), one thread.
-    let n = 1000;
-    let t0 = Instant::now();
-    let mut acc = 0.0;
-    for k in 0..n {
-        let idx = k * (z.n * t.n / n);
-        let (i, j) = (idx / t.n, idx % t.n);
-        let pose = Pose {
-            z0: z.at(i),
-            theta: t.at(j).to_radians(),
-            phi: 0.0,
-        };
-        acc += clip::submerged(mesh, pose).volume;
-    }
-    std::hint::black_box(acc);
-    let per_pose = t0.elapsed().as_secs_f64() / n as f64;
+    let per_pose = per_pose_over_grid(z, t, |z0, theta| {
+        clip::submerged(
+            mesh,
+            Pose {
+                z0,
+                theta,
+                phi: 0.0,
+            },
+        )
+        .volume
+    });
     let whole = per_pose * (z.n * t.n) as f64;
     println!(
         "direct clipping: {:.2} ms per pose, so {:.0} s for the report grid on one thread ({:.0} s on two); the sweep on two threads is {:.0}x faster",
@@ -240,4 +206,23 @@ fn direct_clipping(
         whole / 2.0,
         whole / 2.0 / sweep_2
     );
+}
+
+/// Seconds per pose of `volume(z0, theta)` (m, rad) timed on 1,000 poses spread evenly over
+/// the grid `z` x `t`, one thread.
+fn per_pose_over_grid(
+    z: hydrosim::table::GridAxis,
+    t: hydrosim::table::GridAxis,
+    volume: impl Fn(f64, f64) -> f64,
+) -> f64 {
+    let n = 1000;
+    let t0 = Instant::now();
+    let mut acc = 0.0;
+    for k in 0..n {
+        let idx = k * (z.n * t.n / n);
+        let (i, j) = (idx / t.n, idx % t.n);
+        acc += volume(z.at(i), t.at(j).to_radians());
+    }
+    std::hint::black_box(acc);
+    t0.elapsed().as_secs_f64() / n as f64
 }

@@ -27,15 +27,6 @@ pub struct Repairs {
     pub dropped_duplicates: Vec<usize>,
 }
 
-impl Repairs {
-    /// Whether anything was changed.
-    pub fn is_empty(&self) -> bool {
-        self.welded_vertices == 0
-            && self.dropped_degenerate.is_empty()
-            && self.dropped_duplicates.is_empty()
-    }
-}
-
 /// Weld `tris` within `relative` times the bounding box's diagonal and drop what that
 /// leaves degenerate or repeated: the mesh, the file facet (0-based) of each of its facets,
 /// and what was done.
