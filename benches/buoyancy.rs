@@ -1,6 +1,6 @@
 //! Buoyancy-table benchmarks (plain harness, release build): the quadrature tables (one
 //! thread) and the mesh tables of a 100,000-facet mesh (one and two threads):
-//! `cargo bench --bench buoyancy`.
+//! `cargo bench --bench buoyancy` (`-- offsets`: the offsets hull against the cylinder only).
 
 use hydrofit::tables;
 use hydrosim::hull::Hull;
@@ -9,6 +9,10 @@ use std::time::Instant;
 
 fn main() {
     offsets_hull_table();
+    // `cargo bench --bench buoyancy -- offsets`: the offsets hull's grid alone.
+    if std::env::args().any(|a| a == "offsets") {
+        return;
+    }
     mesh_tables();
     let h = Hull::default();
     for (name, (z, t)) in [

@@ -96,7 +96,18 @@ pub fn run_with(
         base.display(),
         format!("{:?}", b.damping).to_lowercase()
     );
-    let _ = write!(md, "{}\n\n", lift_source(&inputs.model(b, base)?));
+    let base_model = inputs.model(b, base)?;
+    let _ = write!(md, "{}\n\n", lift_source(&base_model));
+    let rudder_sign = base_model.rudder_sign;
+    let _ = write!(
+        md,
+        "Rudder sign: {}\n\n",
+        match (&inputs.coefficients, rudder_sign > 0.0) {
+            (Some(c), true) if c.rudder_sign().from_data => "the coefficient file's rudder sets turn the bow to starboard for a positive angle (this crate's convention).",
+            (Some(c), false) if c.rudder_sign().from_data => "the coefficient file's rudder sets turn the bow to port for a positive angle: the zig-zags reverse on the heading change to that side, and the rudder lift takes the angle in this crate's sign.",
+            _ => "a positive rudder angle turns the bow to starboard (this crate's convention; the coefficient file, if any, has no rudder sets to say otherwise).",
+        }
+    );
     let mut rows = Vec::new();
     for (man, run_s) in standard_set() {
         let s = man.scenario(b, APPROACH_S, run_s);
@@ -134,12 +145,18 @@ pub fn run_with(
         }
         rows.push((man, tr));
     }
-    write_tables(&mut md, &rows);
+    write_tables(&mut md, &rows, rudder_sign);
     crate::io::write_atomic(&out.join("manoeuvres.md"), md.as_bytes())?;
     Ok(md)
 }
 
-fn write_tables(md: &mut String, rows: &[(Manoeuvre, hydrosim::sim::Trajectory)]) {
+/// The tables of the page; `rudder_sign` +1 when a positive rudder turns the bow to
+/// starboard, -1 to port.
+fn write_tables(
+    md: &mut String,
+    rows: &[(Manoeuvre, hydrosim::sim::Trajectory)],
+    rudder_sign: f64,
+) {
     md.push_str("## Turning circles (open loop)\n\n| rudder | approach speed | advance | transfer | tactical diameter | steady turning diameter | drift angle | speed loss | steady yaw rate (rad/s) |\n|---|---|---|---|---|---|---|---|---|\n");
     for (man, tr) in rows {
         if let Manoeuvre::TurningCircle { rudder_deg } = man {
@@ -169,7 +186,12 @@ fn write_tables(md: &mut String, rows: &[(Manoeuvre, hydrosim::sim::Trajectory)]
             switch_deg,
         } = man
         {
-            let z = m::zigzag(tr, APPROACH_S, *switch_deg, rudder_deg.signum());
+            let z = m::zigzag(
+                tr,
+                APPROACH_S,
+                *switch_deg,
+                rudder_deg.signum() * rudder_sign,
+            );
             let _ = writeln!(
                 md,
                 "| {rudder_deg}/{switch_deg} | {} | {} | {} | {} |",

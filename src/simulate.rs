@@ -28,6 +28,17 @@ impl Inputs {
     }
 }
 
+/// Read and check a coefficient file, its problems as errors that name the file once, with
+/// the line and key path where known.
+pub fn read_coefficients(p: &Path) -> Result<CoefficientFile> {
+    CoefficientFile::read(p).map_err(|e| match e {
+        hydrosim::coefficients::CoefficientError::Read { line, msg, .. } => {
+            Error::format(p, line, msg)
+        }
+        other => Error::format(p, None, other.to_string()),
+    })
+}
+
 /// Read a scenario file and the coefficient file and buoyancy table it names (relative to
 /// the scenario's folder).
 pub fn read_inputs(path: &Path) -> Result<Inputs> {
@@ -39,7 +50,7 @@ pub fn read_inputs(path: &Path) -> Result<Inputs> {
         (DampingChoice::Cfd, Some(c)) => {
             let p = dir.join(c);
             crate::io::note_input(&p);
-            Some(CoefficientFile::read(&p).map_err(|e| Error::format(&p, None, e.to_string()))?)
+            Some(read_coefficients(&p)?)
         }
         _ => None,
     };

@@ -379,3 +379,61 @@ fn a_turning_circle_on_measured_derivatives_matches_the_analytic_lift_they_were_
     assert!((a - m).abs() < 0.03 * a, "{a} against {m}");
     assert!((analytic.drift_deg - measured.drift_deg).abs() < 0.05 * analytic.drift_deg.abs());
 }
+
+#[test]
+fn a_coefficient_file_whose_positive_rudder_turns_to_port_flies_every_zig_zag() {
+    // The committed example with every rudder angle's sign turned: the same CFD data as a
+    // set-up whose positive rudder turns the bow to port. The zig-zags must reverse on the
+    // heading change to the side the data turn, and give the example's numbers.
+    let root = crate::root();
+    let mut f = CoefficientFile::read(&root.join("coefficients/example.json")).unwrap();
+    assert!(f.rudder_sign().from_data && f.rudder_sign().sign == 1.0);
+    for s in &mut f.sets {
+        s.set.rudder_deg = -s.set.rudder_deg + 0.0;
+    }
+    f.sets.sort_by(|a, b| {
+        (a.set.rudder_deg, a.set.axis as u8, a.set.direction as u8)
+            .partial_cmp(&(b.set.rudder_deg, b.set.axis as u8, b.set.direction as u8))
+            .unwrap()
+    });
+    assert_eq!(f.rudder_sign().sign, -1.0);
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("port.json"), f.to_json().unwrap()).unwrap();
+    let scenario =
+        std::fs::read_to_string(root.join("hydrosim/scenarios/surface-rudder0.toml")).unwrap();
+    let pages: Vec<String> = [
+        ("port.json", "port.toml"),
+        (
+            root.join("coefficients/example.json").to_str().unwrap(),
+            "starboard.toml",
+        ),
+    ]
+    .iter()
+    .map(|(coefficients, name)| {
+        let text = scenario.replace("../../coefficients/example.json", coefficients);
+        crate::write(dir.path(), name, &text);
+        let out = dir.path().join(name.replace(".toml", ""));
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_hydrofit"))
+            .current_dir(dir.path())
+            .args(["manoeuvres", name, "-o", out.to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        std::fs::read_to_string(out.join("manoeuvres.md")).unwrap()
+    })
+    .collect();
+    let zigzags = |page: &str| -> Vec<String> {
+        page.split("## Zig-zags")
+            .nth(1)
+            .unwrap()
+            .lines()
+            .filter(|l| l.starts_with("| 10/"))
+            .map(String::from)
+            .collect()
+    };
+    let (port, starboard) = (zigzags(&pages[0]), zigzags(&pages[1]));
+    assert_eq!(port.len(), 2, "{}", pages[0]);
+    assert!(port.iter().all(|l| !l.contains("not reached")), "{port:?}");
+    assert_eq!(port, starboard);
+    assert!(pages[0].contains("turn the bow to port for a positive angle"));
+}

@@ -1,6 +1,7 @@
 //! One integration-test harness (one binary to link): readers, batch loading, CLI, properties.
 
 mod architecture;
+mod bad_inputs;
 mod batch;
 mod captive;
 mod cli;

@@ -13,9 +13,12 @@
 //! Y, K, N change sign).
 
 pub mod added_mass;
+mod check;
 mod json;
+pub mod locate;
 pub mod manoeuvring;
 pub mod prime;
+pub mod rudder_sign;
 pub mod terms;
 
 use crate::frame::{Direction, ForceComponent, LoadKind, VelocityAxis};
@@ -270,11 +273,13 @@ pub const CONVENTIONS: &str = "SI units (N, N m, m/s, rad/s; rudder angle in deg
 /// Errors of reading or using a coefficient file.
 #[derive(Debug, thiserror::Error)]
 pub enum CoefficientError {
-    /// The file could not be read.
-    #[error("{path}: {msg}")]
+    /// The file could not be read, or holds what a simulator must not use.
+    #[error("{path}{}: {msg}", line.map(|l| format!(":{l}")).unwrap_or_default())]
     Read {
         /// The file.
         path: String,
+        /// The line of the problem, when known.
+        line: Option<usize>,
         /// What went wrong.
         msg: String,
     },

@@ -137,10 +137,15 @@ impl Default for Hull {
 }
 
 /// Stations and radii from a CSV of `x_m,r_m` rows; a first line that is not two numbers
-/// is a header. Blank lines and `#` comments are skipped.
+/// is a header. Blank lines and `#` comments are skipped. Each row must hold a finite
+/// station beyond the previous one and a finite radius >= 0; errors name the CSV and line.
 fn read_offsets_csv(path: &std::path::Path) -> Result<(Vec<f64>, Vec<f64>), HullError> {
-    let text =
-        std::fs::read_to_string(path).map_err(|e| HullError(format!("{}: {e}", path.display())))?;
+    let at = |line: Option<usize>, message: String| HullError {
+        file: Some(path.to_path_buf()),
+        line,
+        message,
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| at(None, e.to_string()))?;
     let (mut x, mut r) = (Vec::new(), Vec::new());
     for (i, line) in text.lines().enumerate() {
         let line = line.trim();
@@ -150,21 +155,78 @@ fn read_offsets_csv(path: &std::path::Path) -> Result<(Vec<f64>, Vec<f64>), Hull
         let fields: Vec<&str> = line.split(',').map(str::trim).collect();
         let numbers: Option<Vec<f64>> = fields.iter().map(|f| f.parse().ok()).collect();
         match numbers.as_deref() {
-            Some([a, b]) => {
-                x.push(*a);
-                r.push(*b);
+            Some(&[a, b]) => {
+                let prev = x.last().copied();
+                let problem = if !(a.is_finite() && b.is_finite()) {
+                    Some(format!("expected finite numbers x_m,r_m, found '{line}'"))
+                } else if b < 0.0 {
+                    Some(format!("expected a radius >= 0 m, found {b}"))
+                } else if prev.is_some_and(|p| a <= p) {
+                    Some(format!(
+                        "expected stations strictly increasing from aft to fore, found x = {a} after {}",
+                        prev.unwrap_or_default()
+                    ))
+                } else {
+                    None
+                };
+                if let Some(m) = problem {
+                    return Err(at(Some(i + 1), m));
+                }
+                x.push(a);
+                r.push(b);
             }
             _ if x.is_empty() && i == 0 => {} // header
             _ => {
-                return Err(HullError(format!(
-                    "{}:{}: expected two numbers x_m,r_m, found '{line}'",
-                    path.display(),
-                    i + 1
-                )))
+                return Err(at(
+                    Some(i + 1),
+                    format!("expected two numbers x_m,r_m, found '{line}'"),
+                ))
             }
         }
     }
+    if x.len() < 2 {
+        return Err(at(
+            None,
+            format!("expected at least two stations, found {}", x.len()),
+        ));
+    }
     Ok((x, r))
+}
+
+/// The line (1-based) of byte offset `at` of `text`.
+fn line_at(text: &str, at: usize) -> usize {
+    text[..at.min(text.len())].matches('\n').count() + 1
+}
+
+/// A TOML parse error as a hull error with its line.
+fn toml_error(text: &str, e: toml::de::Error) -> HullError {
+    HullError {
+        file: None,
+        line: e.span().map(|s| line_at(text, s.start)),
+        message: e.message().trim().to_string(),
+    }
+}
+
+/// The line of the `[[piece]]` header of piece `k` (1-based) of `text`.
+fn piece_line(text: &str, k: usize) -> Option<usize> {
+    text.lines()
+        .enumerate()
+        .filter(|(_, l)| l.trim_start().starts_with("[[piece]]"))
+        .nth(k.checked_sub(1)?)
+        .map(|(i, _)| i + 1)
+}
+
+/// A validation error located: `piece N: ...` at its `[[piece]]` line.
+fn locate(text: &str, mut e: HullError) -> HullError {
+    if e.line.is_none() && e.file.is_none() {
+        let k = e
+            .message
+            .strip_prefix("piece ")
+            .and_then(|r| r.split([':', ' ']).next())
+            .and_then(|n| n.parse::<usize>().ok());
+        e.line = k.and_then(|k| piece_line(text, k));
+    }
+    e
 }
 
 /// Offsets must have as many radii as stations, at least two, strictly increasing and
@@ -172,14 +234,14 @@ fn read_offsets_csv(path: &std::path::Path) -> Result<(Vec<f64>, Vec<f64>), Hull
 fn check_offsets(k: usize, x: &[f64], r: &[f64]) -> Result<(), HullError> {
     let piece = k + 1;
     if x.len() != r.len() {
-        return Err(HullError(format!(
+        return Err(HullError::new(format!(
             "piece {piece}: offsets need one radius per station, found {} stations and {} radii",
             x.len(),
             r.len()
         )));
     }
     if x.len() < 2 {
-        return Err(HullError(format!(
+        return Err(HullError::new(format!(
             "piece {piece}: offsets need at least two stations, found {}",
             x.len()
         )));
@@ -187,7 +249,7 @@ fn check_offsets(k: usize, x: &[f64], r: &[f64]) -> Result<(), HullError> {
     if let Some(i) =
         (1..x.len()).find(|&i| !(x[i].is_finite() && x[i - 1].is_finite() && x[i] > x[i - 1]))
     {
-        return Err(HullError(format!(
+        return Err(HullError::new(format!(
             "piece {piece}: stations must be finite and strictly increasing, found x = {} after {}",
             x[i],
             x[i - 1]
@@ -196,10 +258,32 @@ fn check_offsets(k: usize, x: &[f64], r: &[f64]) -> Result<(), HullError> {
     Ok(())
 }
 
+/// The farthest a hull may reach from CO, m: a 500 m hull is larger than any ship; beyond it
+/// the numbers are almost surely in millimetres.
+pub const MAX_REACH_M: f64 = 500.0;
+
 /// Why a hull description is not valid.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{0}")]
-pub struct HullError(pub String);
+#[error("{message}")]
+pub struct HullError {
+    /// The file that holds the problem when it is not the hull file itself (an offsets CSV).
+    pub file: Option<std::path::PathBuf>,
+    /// The line of the problem in that file (or in the hull file), when known.
+    pub line: Option<usize>,
+    /// What is wrong and what was expected.
+    pub message: String,
+}
+
+impl HullError {
+    /// A problem of the hull description, without a place.
+    pub fn new(message: impl Into<String>) -> Self {
+        HullError {
+            file: None,
+            line: None,
+            message: message.into(),
+        }
+    }
+}
 
 impl Hull {
     /// A flat-ended cylinder of `length` and `diameter`, centred on CO.
@@ -219,10 +303,10 @@ impl Hull {
     /// file name it and the line; errors in the hull file itself are the TOML parser's (with
     /// its line) or the validation's.
     pub fn read(path: &std::path::Path) -> Result<Self, HullError> {
-        let text = std::fs::read_to_string(path).map_err(|e| HullError(e.to_string()))?;
-        let mut h: Hull = toml::from_str(&text).map_err(|e| HullError(e.to_string()))?;
+        let text = std::fs::read_to_string(path).map_err(|e| HullError::new(e.to_string()))?;
+        let mut h: Hull = toml::from_str(&text).map_err(|e| toml_error(&text, e))?;
         h.read_offsets_files(path.parent().unwrap_or(std::path::Path::new(".")))?;
-        h.validate()?;
+        h.validate().map_err(|e| locate(&text, e))?;
         Ok(h)
     }
 
@@ -237,8 +321,8 @@ impl Hull {
             } = p
             {
                 if !x.is_empty() || !r.is_empty() {
-                    return Err(HullError(
-                        "an offsets piece takes either x and r or a file, not both".into(),
+                    return Err(HullError::new(
+                        "an offsets piece takes either x and r or a file, not both",
                     ));
                 }
                 (*x, *r) = read_offsets_csv(&dir.join(f.as_str()))?;
@@ -249,20 +333,20 @@ impl Hull {
 
     /// Parse a hull TOML (`name = ...` and `[[piece]]` tables) and validate it.
     pub fn from_toml(text: &str) -> Result<Self, HullError> {
-        let h: Hull = toml::from_str(text).map_err(|e| HullError(e.to_string()))?;
-        h.validate()?;
+        let h: Hull = toml::from_str(text).map_err(|e| toml_error(text, e))?;
+        h.validate().map_err(|e| locate(text, e))?;
         Ok(h)
     }
 
     /// Check spans, radii and contiguity.
     pub fn validate(&self) -> Result<(), HullError> {
         if self.pieces.is_empty() {
-            return Err(HullError("a hull needs at least one [[piece]]".into()));
+            return Err(HullError::new("a hull needs at least one [[piece]]"));
         }
         for (k, p) in self.pieces.iter().enumerate() {
             if let Piece::Offsets { x, r, file } = p {
                 if let (Some(f), true) = (file, x.is_empty()) {
-                    return Err(HullError(format!(
+                    return Err(HullError::new(format!(
                         "piece {}: the offsets file '{f}' was not read: load the hull with Hull::read",
                         k + 1
                     )));
@@ -271,7 +355,7 @@ impl Hull {
             }
             let (x0, x1) = p.span();
             if !(x0.is_finite() && x1.is_finite() && x1 > x0) {
-                return Err(HullError(format!(
+                return Err(HullError::new(format!(
                     "piece {}: expected x0 < x1, found {x0} and {x1}",
                     k + 1
                 )));
@@ -282,7 +366,7 @@ impl Hull {
                 Piece::Offsets { r, .. } => r.clone(),
             };
             if radii.iter().any(|r| !(r.is_finite() && *r >= 0.0)) {
-                return Err(HullError(format!(
+                return Err(HullError::new(format!(
                     "piece {}: radii must be finite and >= 0",
                     k + 1
                 )));
@@ -290,13 +374,24 @@ impl Hull {
             if k > 0 {
                 let prev = self.pieces[k - 1].span().1;
                 if (prev - x0).abs() > 1e-12 {
-                    return Err(HullError(format!(
+                    return Err(HullError::new(format!(
                         "piece {} starts at x = {x0} but piece {} ends at x = {prev}: the profile must be contiguous",
                         k + 1,
                         k
                     )));
                 }
             }
+        }
+        if self.max_radius() <= 0.0 {
+            return Err(HullError::new(
+                "every radius is 0: the hull encloses no volume (expected a radius > 0 somewhere)",
+            ));
+        }
+        let reach = self.bounding_radius();
+        if reach > MAX_REACH_M {
+            return Err(HullError::new(format!(
+                "the hull reaches {reach} m from CO: expected a body frame in metres within {MAX_REACH_M} m (given in millimetres? scale by 0.001)"
+            )));
         }
         Ok(())
     }

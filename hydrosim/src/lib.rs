@@ -39,6 +39,7 @@ pub mod frame;
 pub mod hull;
 pub mod hydrostatics;
 pub mod integrate;
+pub mod keyline;
 pub mod lift;
 pub mod linalg;
 pub mod manoeuvres;

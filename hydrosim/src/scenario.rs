@@ -97,6 +97,63 @@ pub struct Initial {
     pub thrust_n: f64,
 }
 
+/// The deepest a scenario may start, m: the deepest ocean.
+pub const MAX_DEPTH_M: f64 = 11_000.0;
+
+impl Initial {
+    /// Each value finite and in its physical domain, the message naming its key.
+    fn check(&self) -> Result<(), ScenarioError> {
+        let bad = |key: &str, expected: &str, found: String| -> Result<(), ScenarioError> {
+            Err(format!("initial.{key}: expected {expected}, found {found}").into())
+        };
+        let p = self.position_m;
+        if p.iter().any(|v| !v.is_finite()) || p[0].abs() > 1e5 || p[1].abs() > 1e5 {
+            return bad(
+                "position_m",
+                "finite north and east positions within 100 km",
+                format!("{p:?}"),
+            );
+        }
+        if !(-10.0..=MAX_DEPTH_M).contains(&p[2]) {
+            return bad(
+                "position_m",
+                "a depth from -10 m (above the surface) to 11,000 m (the deepest ocean)",
+                format!("{}", p[2]),
+            );
+        }
+        if self
+            .euler_deg
+            .iter()
+            .any(|v| !(v.is_finite() && v.abs() <= 360.0))
+        {
+            return bad(
+                "euler_deg",
+                "roll, pitch and yaw in degrees within +-360",
+                format!("{:?}", self.euler_deg),
+            );
+        }
+        let v = self.velocity;
+        if v.iter().any(|x| !x.is_finite())
+            || v[..3].iter().any(|x| x.abs() > 50.0)
+            || v[3..].iter().any(|x| x.abs() > 10.0)
+        {
+            return bad(
+                "velocity",
+                "[u v w] within +-50 m/s and [p q r] within +-10 rad/s",
+                format!("{v:?}"),
+            );
+        }
+        if !self.thrust_n.is_finite() || !self.rudder_deg.is_finite() {
+            return bad(
+                "thrust_n",
+                "a finite thrust (N) and rudder angle (deg)",
+                format!("{} and {}", self.thrust_n, self.rudder_deg),
+            );
+        }
+        Ok(())
+    }
+}
+
 impl Default for Initial {
     fn default() -> Self {
         Initial {
@@ -228,20 +285,29 @@ impl Scenario {
     /// Parse a scenario TOML and check it. A hull offsets piece that names a `file` needs
     /// [`Scenario::from_toml_in`].
     pub fn from_toml(text: &str) -> Result<Self, ScenarioError> {
-        let s = Self::parse(text)?;
-        s.validate()?;
-        Ok(s)
+        Self::from_toml_in(text, std::path::Path::new("."))
     }
 
     /// Parse a scenario TOML given in folder `dir`: the robot's hull offsets files are read
     /// relative to it; then check it.
     pub fn from_toml_in(text: &str, dir: &std::path::Path) -> Result<Self, ScenarioError> {
         let mut s = Self::parse(text)?;
-        s.robot
-            .hull
-            .read_offsets_files(dir)
-            .map_err(|e| ScenarioError::new(format!("robot.hull: {}", e.0)))?;
-        s.validate()?;
+        let locate = |mut e: ScenarioError| {
+            if e.line.is_none() {
+                e.line = crate::keyline::leading_key(&e.message)
+                    .and_then(|k| crate::keyline::line_of(text, k));
+            }
+            e
+        };
+        s.robot.hull.read_offsets_files(dir).map_err(|e| {
+            let place = match (&e.file, e.line) {
+                (Some(f), Some(l)) => format!("{}:{l}: ", f.display()),
+                (Some(f), None) => format!("{}: ", f.display()),
+                _ => String::new(),
+            };
+            ScenarioError::new(format!("robot.hull: {place}{}", e.message))
+        })?;
+        s.validate().map_err(locate)?;
         Ok(s)
     }
 
@@ -287,20 +353,22 @@ impl Scenario {
 
     /// Check ranges.
     pub fn validate(&self) -> Result<(), ScenarioError> {
-        if !(self.duration_s > 0.0
-            && self.output_rate_hz > 0.0
-            && self.step_s > 0.0
-            && self.max_step_s > 0.0)
-        {
-            return Err(
-                "duration_s, output_rate_hz, step_s and max_step_s must be positive".into(),
-            );
+        for (key, v) in [
+            ("duration_s", self.duration_s),
+            ("output_rate_hz", self.output_rate_hz),
+            ("step_s", self.step_s),
+            ("max_step_s", self.max_step_s),
+        ] {
+            if !(v > 0.0 && v.is_finite()) {
+                return Err(format!("{key} must be a finite number above 0, found {v}").into());
+            }
         }
         self.check_cost()?;
-        for e in &self.events {
+        self.initial.check()?;
+        for (k, e) in self.events.iter().enumerate() {
             if !(e.t_s >= 0.0 && e.t_s <= self.duration_s) {
                 return Err(format!(
-                    "event at t_s = {} is outside the duration 0..{}",
+                    "event[{k}].t_s = {} is outside the duration 0..{}",
                     e.t_s, self.duration_s
                 )
                 .into());
@@ -334,7 +402,7 @@ impl Scenario {
         self.robot
             .hull
             .validate()
-            .map_err(|e| ScenarioError::new(e.0))?;
+            .map_err(|e| ScenarioError::new(format!("robot.hull: {}", e.message)))?;
         Ok(())
     }
 }

@@ -297,7 +297,17 @@ impl BatchConfig {
                 .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
             Error::format(path, line, e.message().to_string())
         })?;
-        cfg.validate(path)?;
+        cfg.validate(path).map_err(|mut e| {
+            if e.line.is_none() {
+                if let crate::error::ErrorKind::Invalid(m) | crate::error::ErrorKind::Format(m) =
+                    &e.kind
+                {
+                    e.line = hydrosim::keyline::leading_key(m)
+                        .and_then(|k| hydrosim::keyline::line_of(text, k));
+                }
+            }
+            e
+        })?;
         Ok(cfg)
     }
 

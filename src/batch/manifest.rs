@@ -13,7 +13,8 @@
 //! reports a rotating-frame run's forces in the rotating frame, which for a steady turn is
 //! the body frame. They are read like every run, through the batch's CFD-to-body axes, about
 //! the run's moment centre moved to CO. Such runs are not single-axis runs: the damping fits
-//! leave them out.
+//! leave them out. Any other column is refused (a misspelt one would read as 0), except a
+//! free-text `note` or `notes`.
 
 use super::files::DirIndex;
 use super::frame::CfdAxis;
@@ -315,6 +316,12 @@ fn header_columns(
                 ),
             )
         })?;
+    }
+    let known = [&COLUMNS[..], &MOTION_COLUMNS, &["note", "notes"]].concat();
+    if let Some(h) = headers.iter().find(|h| !known.contains(h)) {
+        let optional = MOTION_COLUMNS.join(",");
+        let msg = format!("unknown column '{h}': expected {}, the optional {optional} or a free-text note or notes", COLUMNS.join(","));
+        return Err(Error::format(path, Some(1), msg));
     }
     Ok((headers, col))
 }

@@ -110,7 +110,9 @@ pub fn load_with(dir: &Path, allow_partial: bool) -> Result<Batch> {
         Some(name) => {
             let path = dir.join(name);
             meta_inputs.push(hash_file(dir, &path)?);
-            let hull = Hull::read(&path).map_err(|e| Error::format(&path, None, e.0))?;
+            let hull = Hull::read(&path).map_err(|e| {
+                Error::format(e.file.as_deref().unwrap_or(&path), e.line, e.message)
+            })?;
             hull.input_files(&path)
                 .iter()
                 .for_each(|f| crate::io::note_input(f));

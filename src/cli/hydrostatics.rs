@@ -8,7 +8,8 @@ use hydrosim::hydrostatics::Displacement;
 use std::path::{Path, PathBuf};
 
 /// The most poses a mesh table may have (depths x pitches x heels): each pose holds ten
-/// numbers, so 1.5e7 poses are about 1 GB.
+/// numbers, so 1.5e7 poses are about 1 GB. A hull table (three numbers a pose) has the
+/// same cap: 1.5e7 poses are about 360 MB and a minute of quadrature.
 const MAX_MESH_POSES: f64 = 1.5e7;
 
 fn stem(p: &Path) -> String {
@@ -32,6 +33,17 @@ pub(super) fn buoyancy(a: &BuoyancyArgs) -> crate::Result<()> {
             .map(|n| n.get())
             .unwrap_or(1)
     });
+    let poses = z.n as f64 * t.n as f64;
+    if poses > MAX_MESH_POSES {
+        return Err(crate::Error::invalid(
+            hull.unwrap_or(Path::new("hull")),
+            None,
+            format!(
+                "the table has {} depths x {} pitches = {poses:.3e} poses, beyond the cap of {MAX_MESH_POSES:.1e} (about 360 MB of table): the hull reaches {:.1} m from CO (in millimetres? scale by 0.001)",
+                z.n, t.n, h.bounding_radius()
+            ),
+        ));
+    }
     let table = hydrosim::table::BuoyancyTable::compute_threads(&h, z, t, threads);
     let json = output.unwrap_or_else(|| {
         Layout::default().tables().join(format!(
@@ -313,7 +325,7 @@ pub struct BuoyancyArgs {
     pub heel_deg: Option<Vec<f64>>,
     /// Threads for the table, hull or mesh (default: all cores; the numbers do not depend
     /// on it).
-    #[arg(long)]
+    #[arg(long, value_parser = super::values::threads)]
     pub threads: Option<usize>,
     /// Output JSON (default: reports/tables/buoyancy-<hull or mesh>.json; the CSV goes
     /// beside it, and for a mesh the simulator's zero-heel table as <stem>-upright.json).

@@ -269,10 +269,7 @@ fn manoeuvre_sets(layout: &Layout, scenarios: &Path, real: &Path) -> crate::Resu
         // place of the analytic lift.
         let measured_file = real.join("coefficients.json");
         let mut inputs = crate::simulate::read_inputs(&base)?;
-        inputs.coefficients = Some(
-            hydrosim::coefficients::CoefficientFile::read(&measured_file)
-                .map_err(|e| crate::Error::format(&measured_file, None, e.to_string()))?,
-        );
+        inputs.coefficients = Some(crate::simulate::read_coefficients(&measured_file)?);
         let measured_out = out.join("measured-derivatives");
         crate::manoeuvres::run_with(&base, &inputs, Some(&measured_file), &measured_out)?;
         println!(

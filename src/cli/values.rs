@@ -31,3 +31,13 @@ pub fn density(s: &str) -> Result<f64, String> {
         )),
     }
 }
+
+/// A thread count: a whole number from 1 to 1024.
+pub fn threads(s: &str) -> Result<usize, String> {
+    match s.trim().parse::<usize>() {
+        Ok(n) if (1..=1024).contains(&n) => Ok(n),
+        _ => Err(format!(
+            "expected a whole number of threads from 1 to 1024, found '{s}'"
+        )),
+    }
+}

@@ -124,7 +124,6 @@ fn triplet(s: &str) -> Option<([f64; 3], &str)> {
         .map(|t| t.parse::<f64>().ok().filter(|v| v.is_finite()))
         .collect::<Option<Vec<_>>>()?;
     let v = match nums.as_slice() {
-        [x, y] => [*x, *y, 0.0],
         [x, y, z] => [*x, *y, *z],
         _ => return None,
     };
@@ -263,6 +262,33 @@ fn check_unit(group: &str, kind: BlockKind, path: &Path, line: usize) -> Result<
     ))
 }
 
+/// Refuse line `i` when it starts a block (its group line follows) but its title's vector
+/// is not three numbers: a centre `(-0.6 0)` would otherwise be skipped with its block, or
+/// read with a guessed third value.
+fn malformed_title(lines: &[&str], i: usize, path: &Path) -> Result<()> {
+    let t = lines[i].trim();
+    for kind in [BlockKind::Forces, BlockKind::Moments] {
+        let opens = t
+            .strip_prefix(word(kind))
+            .is_some_and(|r| r.trim_start().starts_with('-'));
+        if opens && next_nonblank(lines, i + 1).is_some_and(|(_, g)| g.starts_with(word(kind))) {
+            return Err(Error::format(
+                path,
+                Some(i + 1),
+                format!(
+                    "expected '{}' with three numbers in its parentheses, found '{t}'",
+                    match kind {
+                        BlockKind::Forces => "Forces - Direction Vector (x y z)",
+                        BlockKind::Moments =>
+                            "Moments - Moment Center (x y z) [Moment Axis (x y z)]",
+                    }
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Parse every force and moment block of a report or transcript.
 pub fn parse(text: &str, path: &Path) -> Result<ForceReport> {
     let lines: Vec<&str> = text.lines().collect();
@@ -276,6 +302,7 @@ pub fn parse(text: &str, path: &Path) -> Result<ForceReport> {
             axis,
         }) = parse_title(lines[i])
         else {
+            malformed_title(&lines, i, path)?;
             i += 1;
             continue;
         };

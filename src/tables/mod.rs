@@ -13,13 +13,20 @@ use hydrosim::table::{BuoyancyTable, GridAxis};
 use std::fmt::Write as _;
 use std::path::Path;
 
+/// A hull error as an error of the file that holds the problem (the hull TOML at `path`,
+/// or the offsets CSV it names), with the line where known.
+pub fn hull_error(path: &Path, e: hydrosim::hull::HullError) -> Error {
+    let file = e.file.as_deref().unwrap_or(path);
+    Error::format(file, e.line, e.message)
+}
+
 /// Read a hull TOML (with any offsets CSV it names), or the report's cylinder when `path`
 /// is `None`.
 pub fn read_hull(path: Option<&Path>) -> Result<Hull> {
     match path {
         None => Ok(Hull::default()),
         Some(p) => {
-            let hull = Hull::read(p).map_err(|e| Error::format(p, None, e.0))?;
+            let hull = Hull::read(p).map_err(|e| hull_error(p, e))?;
             hull.input_files(p)
                 .iter()
                 .for_each(|f| crate::io::note_input(f));

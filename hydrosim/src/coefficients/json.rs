@@ -35,22 +35,107 @@ fn map_absent(v: &mut serde_json::Value, absent: &[usize], f: impl Fn(&mut serde
     }
 }
 
+/// A check of one key of a JSON object.
+type KeyCheck = fn(&serde_json::Value, &str) -> Result<(), String>;
+
+/// Check the keys of every set that serde reads flattened (`rudder_deg`, `axis`,
+/// `direction`, `linear`, `quadratic`) one by one: an error inside a flattened struct has no
+/// position of its own.
+fn flattened_keys(v: &serde_json::Value) -> Result<(), (String, String)> {
+    use crate::frame::{Direction, VelocityAxis};
+    use serde::de::DeserializeOwned;
+    fn one<T: DeserializeOwned>(set: &serde_json::Value, key: &str) -> Result<(), String> {
+        match set.get(key) {
+            Some(x) => serde_json::from_value::<T>(x.clone())
+                .map(|_| ())
+                .map_err(|e| e.to_string()),
+            None => Err(format!("missing field `{key}`")),
+        }
+    }
+    let Some(sets) = v.get("sets").and_then(|s| s.as_array()) else {
+        return Ok(());
+    };
+    for (s, set) in sets.iter().enumerate() {
+        let checks: [(&str, KeyCheck); 5] = [
+            ("rudder_deg", one::<f64>),
+            ("axis", one::<VelocityAxis>),
+            ("direction", one::<Direction>),
+            ("linear", one::<[f64; 6]>),
+            ("quadratic", one::<[f64; 6]>),
+        ];
+        for (key, check) in checks {
+            check(set, key).map_err(|m| {
+                let path = if m.starts_with("missing") {
+                    format!("$.sets[{s}]")
+                } else {
+                    format!("$.sets[{s}].{key}")
+                };
+                (path, m)
+            })?;
+        }
+    }
+    Ok(())
+}
+
+fn line_of_path(text: &str, key: &str) -> Option<usize> {
+    super::locate::line_of(text, key)
+}
+
 impl CoefficientFile {
     /// Read and check a coefficient file (written by the pipeline or by hand).
     pub fn read(path: &Path) -> Result<Self, CoefficientError> {
-        let err = |msg: String| CoefficientError::Read {
+        let err = |line: Option<usize>, msg: String| CoefficientError::Read {
             path: path.display().to_string(),
+            line,
             msg,
         };
-        let text = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
-        Self::from_json(&text).map_err(err)
+        let text = std::fs::read_to_string(path).map_err(|e| err(None, e.to_string()))?;
+        Self::from_json_located(&text).map_err(|(line, msg)| err(line, msg))
     }
 
     /// Parse and check a coefficient file's JSON text (versions [`MIN_VERSION`] to
     /// [`VERSION`]); `null` coefficients of absent components read as 0.
     pub fn from_json(text: &str) -> Result<Self, String> {
-        let mut v: serde_json::Value =
-            serde_json::from_str(text).map_err(|e| format!("line {}: {e}", e.line()))?;
+        Self::from_json_located(text).map_err(|(line, msg)| match line {
+            Some(l) => format!("line {l}: {msg}"),
+            None => msg,
+        })
+    }
+
+    /// [`CoefficientFile::from_json`] with the line of the problem apart, and the key path
+    /// in the message: a value of the wrong type, a missing key, or one of the checks of
+    /// [`CoefficientFile::check`] (a water density, a positive semi-definite added mass,
+    /// finite coefficients, dissipative constrained diagonals).
+    pub fn from_json_located(text: &str) -> Result<Self, (Option<usize>, String)> {
+        let f = Self::parse(text)?;
+        f.check().map_err(|(key, expected)| {
+            (
+                line_of_path(text, &key),
+                format!("{key}: expected {expected}"),
+            )
+        })?;
+        Ok(f)
+    }
+
+    fn parse(text: &str) -> Result<Self, (Option<usize>, String)> {
+        let located = |e: serde_json::Error| {
+            let msg = e.to_string();
+            let msg = msg
+                .rsplit_once(" at line ")
+                .map_or(msg.as_str(), |(m, _)| m)
+                .to_string();
+            if e.line() == 0 {
+                (None, msg)
+            } else {
+                let key = if msg.starts_with("missing field") {
+                    super::locate::object_path_at(text, e.line(), e.column())
+                } else {
+                    super::locate::key_path_at(text, e.line(), e.column())
+                };
+                (Some(e.line()), format!("{key}: {msg}"))
+            }
+        };
+        let mut v: serde_json::Value = serde_json::from_str(text).map_err(located)?;
         let absent: Vec<usize> = v
             .get("absent")
             .and_then(|a| a.as_array())
@@ -66,11 +151,26 @@ impl CoefficientFile {
                 *x = serde_json::json!(0.0);
             }
         });
-        let f: CoefficientFile = serde_json::from_value(v).map_err(|e| e.to_string())?;
+        flattened_keys(&v)
+            .map_err(|(key, msg)| (line_of_path(text, &key), format!("{key}: {msg}")))?;
+        let f: CoefficientFile = match serde_json::from_value(v) {
+            Ok(f) => f,
+            // The value has no positions: the text, read directly, says where (a `null`
+            // of an absent component may then be named first, which the value accepted).
+            Err(e) => {
+                return Err(match serde_json::from_str::<CoefficientFile>(text) {
+                    Err(direct) if direct.line() > 0 => located(direct),
+                    _ => (None, e.to_string()),
+                })
+            }
+        };
         if f.schema != SCHEMA || !(MIN_VERSION..=VERSION).contains(&f.version) {
-            return Err(format!(
+            return Err((
+                line_of_path(text, "$.version"),
+                format!(
                 "expected schema {SCHEMA} version {MIN_VERSION} to {VERSION}, found {} version {}",
                 f.schema, f.version
+            ),
             ));
         }
         Ok(f)

@@ -47,6 +47,11 @@ pub struct Model {
     /// What the coefficient file's measured manoeuvring derivatives replace, resolved from
     /// `damping` and `added_mass` when the model is built.
     measured: measured::Measured,
+    /// +1 when a positive rudder angle turns the bow to starboard (this crate's convention),
+    /// -1 when the coefficient file's rudder sets turn it to port
+    /// ([`CoefficientFile::rudder_sign`]): the zig-zag, the heading autopilot and the rudder
+    /// lift take the side from it.
+    pub rudder_sign: f64,
 }
 
 /// How the scenario's buoyancy is evaluated: its table (which must span pitch -90 to 90
@@ -124,7 +129,12 @@ impl Model {
         };
         let lift = Lift::new(&s.lift, &s.robot, &drag);
         let measured = measured::Measured::of(&damping, &added_mass);
+        let rudder_sign = match &damping {
+            Damping::Cfd(c) => c.rudder_sign().sign,
+            Damping::Analytic(_) => 1.0,
+        };
         let mut model = Model {
+            rudder_sign,
             robot: s.robot.clone(),
             damping,
             lift,
@@ -196,7 +206,10 @@ impl Model {
     pub(super) fn damping(&self, y: &State) -> Result<[f64; 6], SimError> {
         let nu = y.velocity;
         let measured = self.measured_planes_at(&nu);
-        let lift = self.lift.force_in(nu, y.rudder_rad, measured.complement());
+        // The lift model's rudder is in this crate's sign: the file's angle turned into it.
+        let lift = self
+            .lift
+            .force_in(nu, self.rudder_sign * y.rudder_rad, measured.complement());
         let base = match &self.damping {
             Damping::Cfd(f) => {
                 let mut t = f

@@ -154,12 +154,13 @@ impl Actuators {
     }
 
     /// Reverse the zig-zag's rudder once the heading has turned its switch angle to the side
-    /// the rudder pushes (positive rudder turns the bow to starboard, heading increasing).
-    fn check_zigzag(&mut self, t: f64, y: &State, r: &Robot) {
+    /// the rudder pushes: `rudder_sign` +1 when a positive rudder turns the bow to starboard
+    /// (heading increasing), -1 when the coefficient file's rudder turns it to port.
+    fn check_zigzag(&mut self, t: f64, y: &State, r: &Robot, rudder_sign: f64) {
         let Some(z) = self.zigzag else { return };
         let psi = dynamics::euler(&dynamics::rotation(&y.attitude))[2];
         let turned = crate::autopilot::angle_error(psi, z.start_heading);
-        if turned * z.rudder.signum() >= z.switch {
+        if turned * z.rudder.signum() * rudder_sign >= z.switch {
             self.steer(
                 t,
                 y,
@@ -249,7 +250,7 @@ pub fn run(s: &Scenario, model: &Model) -> Result<Trajectory, SimError> {
     loop {
         // Actuator ends, a zig-zag's reversal and events due now.
         act.finish_due(t, &mut y);
-        act.check_zigzag(t, &y, &s.robot);
+        act.check_zigzag(t, &y, &s.robot, model.rudder_sign);
         while ev < events.len() && events[ev].t_s <= t + 1e-9 {
             act.apply(&events[ev], t, &y, &s.robot);
             ev += 1;

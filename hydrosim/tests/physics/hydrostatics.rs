@@ -359,7 +359,7 @@ fn broken_offsets_are_refused_with_the_piece_named() {
             name: "bad".into(),
             pieces: vec![Piece::Offsets { x, r, file: None }],
         };
-        let e = h.validate().unwrap_err().0;
+        let e = h.validate().unwrap_err().message;
         assert!(e.starts_with("piece 1:") && e.contains(what), "{e}");
     }
 }

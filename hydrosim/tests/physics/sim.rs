@@ -292,10 +292,18 @@ fn a_singular_mass_matrix_and_a_blown_up_state_are_errors_not_panics() {
 fn scenario_errors_carry_the_line() {
     let e = Scenario::from_toml("name = \"t\"\nduration_s = \"long\"\n").unwrap_err();
     assert_eq!(e.line, Some(2), "{e}");
-    // A range error has no line, and says what was expected.
-    let e = Scenario::from_toml("duration_s = -1.0\n").unwrap_err();
-    assert_eq!(e.line, None);
-    assert!(e.message.contains("must be positive"), "{e}");
+    // A range error, found after parsing, carries the line of its key too, and says what
+    // was expected.
+    let e = Scenario::from_toml("name = \"t\"\n\nduration_s = -1.0\n").unwrap_err();
+    assert_eq!(e.line, Some(3));
+    assert!(
+        e.message
+            .contains("duration_s must be a finite number above 0"),
+        "{e}"
+    );
+    let e = Scenario::from_toml("[initial]\nposition_m = [0.0, 0.0, 1e6]\n").unwrap_err();
+    assert_eq!(e.line, Some(2), "{e}");
+    assert!(e.message.starts_with("initial.position_m"), "{e}");
 }
 
 #[test]

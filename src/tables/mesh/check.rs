@@ -1,7 +1,8 @@
 //! What a mesh must be before its hydrostatics mean anything: closed (every edge shared by
 //! exactly two facets), consistently oriented (the two run the edge in opposite directions),
 //! no degenerate facet, no two facets crossing beyond what changes the enclosed volume by
-//! more than [`CROSSING_RELATIVE`] of it, and a positive enclosed volume (facets face out).
+//! more than [`CROSSING_RELATIVE`] of it, no two outward shells overlapping
+//! ([`super::shells`]), and a positive enclosed volume (facets face out).
 //! Facets are numbered from 1 in the order of the mesh ([`MeshDefect::renumbered`] gives
 //! the file's).
 
@@ -58,6 +59,15 @@ pub enum MeshDefect {
         /// The enclosed volume, m^3.
         volume_m3: f64,
     },
+    /// Two outward shells overlap: the solid they share would count twice in every volume.
+    OverlappingShells {
+        /// 1-based facet number whose inner side lies inside the other shell.
+        facet: usize,
+        /// Its shell and the one it lies inside (1-based, in order of their first facet).
+        shells: [usize; 2],
+        /// The shells of the mesh.
+        count: usize,
+    },
     /// Consistently oriented but facing inward: negative enclosed volume.
     InsideOut {
         /// The signed volume, m^3.
@@ -78,7 +88,8 @@ impl MeshDefect {
             MeshDefect::Degenerate { facet, .. }
             | MeshDefect::Open { facet, .. }
             | MeshDefect::NonManifold { facet, .. }
-            | MeshDefect::Flipped { facet, .. } => map(facet),
+            | MeshDefect::Flipped { facet, .. }
+            | MeshDefect::OverlappingShells { facet, .. } => map(facet),
             MeshDefect::SelfIntersecting { facet, other, .. } => {
                 map(facet);
                 map(other);
@@ -95,7 +106,8 @@ impl MeshDefect {
             | MeshDefect::Open { facet, .. }
             | MeshDefect::NonManifold { facet, .. }
             | MeshDefect::Flipped { facet, .. }
-            | MeshDefect::SelfIntersecting { facet, .. } => Some(facet),
+            | MeshDefect::SelfIntersecting { facet, .. }
+            | MeshDefect::OverlappingShells { facet, .. } => Some(facet),
             MeshDefect::Empty | MeshDefect::InsideOut { .. } => None,
         }
     }
@@ -133,6 +145,15 @@ impl fmt::Display for MeshDefect {
                 "facet {facet} crosses facet {other} ({pairs} crossing pair(s), whose effect on the enclosed volume may reach {bound_m3:.3e} m^3, {:.3} % of {volume_m3:.6e} m^3, beyond {} %): expected a surface that does not intersect itself",
                 100.0 * bound_m3 / volume_m3.abs().max(f64::MIN_POSITIVE),
                 100.0 * CROSSING_RELATIVE
+            ),
+            MeshDefect::OverlappingShells {
+                facet,
+                shells,
+                count,
+            } => write!(
+                f,
+                "facet {facet} of shell {} of {count} lies inside shell {}: expected closed shells that do not overlap (two parts exported on top of each other, or sharing a wall, count their common solid twice); merge them into one surface",
+                shells[0], shells[1]
             ),
             MeshDefect::InsideOut { volume } => write!(
                 f,
@@ -179,7 +200,7 @@ impl MeshSummary {
 }
 
 /// Check a mesh; the first defect in the order degenerate, open, non-manifold, flipped,
-/// self-intersecting, inside out.
+/// self-intersecting, overlapping shells, inside out.
 pub fn check(mesh: &Mesh) -> Result<MeshSummary, MeshDefect> {
     if mesh.facets.is_empty() {
         return Err(MeshDefect::Empty);
@@ -206,6 +227,15 @@ pub fn check(mesh: &Mesh) -> Result<MeshSummary, MeshDefect> {
                 volume_m3: volume,
             });
         }
+    }
+    // Shells that cross are found above; these overlap without crossing (a shared wall, or
+    // one inside the other).
+    if let Some(o) = super::shells::overlap(mesh) {
+        return Err(MeshDefect::OverlappingShells {
+            facet: o.facet,
+            shells: [o.shell, o.other],
+            count: o.shells,
+        });
     }
     if volume <= 0.0 {
         return Err(MeshDefect::InsideOut { volume });

@@ -13,6 +13,7 @@ pub mod check;
 pub mod clip;
 pub mod model;
 pub mod repair;
+pub mod shells;
 pub mod sweep;
 pub mod table;
 

@@ -1,0 +1,327 @@
+//! Bad input at every door, table-driven: each case edits one input of a folder of real
+//! inputs (a batch of the example's runs with a force report and an XY file among them, a
+//! scenario and its coefficient file, a hull, an offsets table, STL meshes), runs one
+//! command, and expects exit code 2, an error that names the file (and the line or key
+//! where the case says `line`) and what was expected, and every file of the folder as it
+//! was (hashed before and after: nothing created, nothing changed).
+//!
+//! Each case carries the class of the bad-input review it belongs to: 1 outputs that would
+//! destroy inputs, 3 absurd values, 4 unbounded work, 5 readers that would guess, 6 meshes,
+//! 8 unclear errors. Classes 2 (names as paths), 7 (partial output) and 9 (signs and edges
+//! in the simulator) have their own tests (`outputs.rs`, `manoeuvring.rs`).
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// One edit of the folder before the command runs.
+enum Edit {
+    /// Replace the first occurrence of `.1` by `.2` in file `.0` (which must change it).
+    Sub(&'static str, &'static str, &'static str),
+    /// Append text to a file.
+    Append(&'static str, &'static str),
+    /// Write a file with this text.
+    Put(&'static str, &'static str),
+    /// Write a file with these bytes.
+    Bytes(&'static str, &'static [u8]),
+    /// Copy `tests/fixtures/bad-input/<.1>` to `.0`.
+    Fixture(&'static str, &'static str),
+    /// Remove a file.
+    Remove(&'static str),
+    /// Cut the last `.1` bytes of a file.
+    Cut(&'static str, usize),
+    /// Keep only the first `.1` bytes of a file.
+    Keep(&'static str, usize),
+}
+use Edit::*;
+
+/// A bad input: its class, a label, the edits, the command line and the fragments its error
+/// must hold (`line`: a `file:N` or `line N` place).
+struct Case {
+    class: u8,
+    label: &'static str,
+    edits: &'static [Edit],
+    args: &'static [&'static str],
+    expected: &'static [&'static str],
+}
+
+const fn case(
+    class: u8,
+    label: &'static str,
+    edits: &'static [Edit],
+    args: &'static [&'static str],
+    expected: &'static [&'static str],
+) -> Case {
+    Case {
+        class,
+        label,
+        edits,
+        args,
+        expected,
+    }
+}
+
+#[rustfmt::skip]
+const CASES: &[Case] = &[
+    case(3, "manifest axis", &[Sub("b/cases.csv", "0,x,+,0.3", "0,q,+,0.3")], &["ingest", "b", "-o", "s.csv"], &["cases.csv", "line"]),
+    case(3, "manifest direction", &[Sub("b/cases.csv", "0,x,+,0.3", "0,x,*,0.3")], &["ingest", "b", "-o", "s.csv"], &["cases.csv", "line"]),
+    case(3, "manifest negative speed", &[Sub("b/cases.csv", "0,x,+,0.3", "0,x,+,-0.3")], &["ingest", "b", "-o", "s.csv"], &["cases.csv", "line"]),
+    case(3, "manifest nan speed", &[Sub("b/cases.csv", "0,x,+,0.3", "0,x,+,nan")], &["ingest", "b", "-o", "s.csv"], &["cases.csv", "line"]),
+    case(3, "manifest zero speed", &[Sub("b/cases.csv", "0,x,+,0.3", "0,x,+,0")], &["ingest", "b", "-o", "s.csv"], &["cases.csv", "line"]),
+    case(3, "manifest missing column", &[Sub("b/cases.csv", "file,rudder_deg,axis,direction,speed_mps", "file,rudder_deg,axis,direction")], &["ingest", "b", "-o", "s.csv"], &["cases.csv", "speed_mps"]),
+    case(3, "manifest missing file", &[Sub("b/cases.csv", "r0_xpos_0.3-rfile.out", "nothere.out")], &["ingest", "b", "-o", "s.csv"], &["nothere.out"]),
+    case(3, "manifest duplicate row", &[Append("b/cases.csv", "runs/r0_xpos_0.3-rfile.out,0,x,+,0.3\n")], &["ingest", "b", "-o", "s.csv"], &["cases.csv", "line"]),
+    case(5, "manifest short row", &[Append("b/cases.csv", "runs/r0_xpos_0.3-rfile.out,0,x\n")], &["ingest", "b", "-o", "s.csv"], &["cases.csv", "line"]),
+    case(3, "manifest header only", &[Put("b/cases.csv", "file,rudder_deg,axis,direction,speed_mps\n")], &["ingest", "b", "-o", "s.csv"], &["cases.csv"]),
+    case(3, "manifest rudder text", &[Sub("b/cases.csv", "0,x,+,0.3", "abc,x,+,0.3")], &["ingest", "b", "-o", "s.csv"], &["cases.csv", "line"]),
+    case(3, "manifest yaw rate 1e300", &[Sub("b/cases.csv", "file,rudder_deg,axis,direction,speed_mps", "file,rudder_deg,axis,direction,speed_mps,yaw_rate_rad_s"), Sub("b/cases.csv", "0,x,+,0.3", "0,x,+,0.3,1e300")], &["ingest", "b", "-o", "s.csv"], &["cases.csv", "yaw_rate"]),
+    case(3, "manifest drift 200", &[Sub("b/cases.csv", "file,rudder_deg,axis,direction,speed_mps", "file,rudder_deg,axis,direction,speed_mps,drift_deg"), Sub("b/cases.csv", "0,x,+,0.3", "0,x,+,0.3,200")], &["ingest", "b", "-o", "s.csv"], &["cases.csv", "drift"]),
+    case(5, "manifest unknown column", &[Sub("b/cases.csv", "file,rudder_deg,axis,direction,speed_mps", "file,rudder_deg,axis,direction,speed_mps,colour")], &["ingest", "b", "-o", "s.csv"], &["cases.csv", "colour"]),
+    case(3, "manifest not utf8", &[Bytes("b/cases.csv", &[255, 254, 0, 103, 97, 114, 98, 97, 103, 101, 10])], &["ingest", "b", "-o", "s.csv"], &["cases.csv"]),
+    case(3, "manifest absent", &[Remove("b/cases.csv")], &["ingest", "b", "-o", "s.csv"], &["cases.csv"]),
+    case(3, "batch unknown key", &[Sub("b/batch.toml", "density_kg_m3 = 1025.0", "density_kg_m3 = 1025.0\ndensty = 1000")], &["ingest", "b", "-o", "s.csv"], &["batch.toml", "densty"]),
+    case(3, "batch velocity", &[Sub("b/batch.toml", "velocity = \"inflow\"", "velocity = \"sideways\"")], &["ingest", "b", "-o", "s.csv"], &["batch.toml", "line"]),
+    case(8, "batch frame axis", &[Sub("b/batch.toml", "body_x = \"+x\"", "body_x = \"+q\"")], &["ingest", "b", "-o", "s.csv"], &["batch.toml", "line"]),
+    case(3, "batch frame not right-handed", &[Sub("b/batch.toml", "body_y = \"+z\"", "body_y = \"+x\"")], &["ingest", "b", "-o", "s.csv"], &["batch.toml"]),
+    case(5, "batch origin two numbers", &[Sub("b/batch.toml", "cfd_origin_m = [0.6, 0.0, 0.0]", "cfd_origin_m = [0.6, 0.0]")], &["ingest", "b", "-o", "s.csv"], &["batch.toml", "line"]),
+    case(5, "batch moment centre two", &[Sub("b/batch.toml", "centre_m = [0.0, 0.0, 0.0]", "centre_m = [-0.6, 0.0]")], &["ingest", "b", "-o", "s.csv"], &["batch.toml", "line"]),
+    case(3, "batch tolerance zero", &[Sub("b/batch.toml", "tolerance = 0.005", "tolerance = 0.0")], &["ingest", "b", "-o", "s.csv"], &["batch.toml", "tolerance"]),
+    case(3, "batch tolerance nan", &[Sub("b/batch.toml", "tolerance = 0.005", "tolerance = nan")], &["ingest", "b", "-o", "s.csv"], &["batch.toml", "tolerance"]),
+    case(3, "batch window 1.5", &[Sub("b/batch.toml", "window_fraction = 0.1", "window_fraction = 1.5")], &["ingest", "b", "-o", "s.csv"], &["batch.toml", "window_fraction"]),
+    case(3, "batch min samples 0", &[Sub("b/batch.toml", "min_samples = 50", "min_samples = 0")], &["ingest", "b", "-o", "s.csv"], &["batch.toml", "min_samples"]),
+    case(3, "batch prime length", &[Append("b/batch.toml", "[fit]\nprime_length_m = -1.0\n")], &["fit", "b", "-o", "c.json"], &["batch.toml", "prime_length_m"]),
+    case(3, "batch syntax", &[Append("b/batch.toml", "[convergence\n")], &["ingest", "b", "-o", "s.csv"], &["batch.toml", "line"]),
+    case(3, "batch density negative", &[Sub("b/batch.toml", "density_kg_m3 = 1025.0", "density_kg_m3 = -1025.0")], &["ingest", "b", "-o", "s.csv"], &["batch.toml", "density"]),
+    case(3, "batch max uncertainty nan", &[Sub("b/batch.toml", "tolerance = 0.005", "tolerance = 0.005\nmax_uncertainty = nan")], &["ingest", "b", "-o", "s.csv"], &["batch.toml", "max_uncertainty"]),
+    case(3, "batch measured unknown", &[Sub("b/batch.toml", "density_kg_m3 = 1025.0", "density_kg_m3 = 1025.0\nmeasured = [\"X\", \"Q\"]")], &["ingest", "b", "-o", "s.csv"], &["batch.toml"]),
+    case(3, "batch added mass hull missing", &[Append("b/batch.toml", "[added_mass]\nhull = \"nohull.toml\"\n")], &["fit", "b", "-o", "c.json"], &["nohull.toml"]),
+    case(3, "report header only", &[Put("b/runs/r0_xpos_0.3-rfile.out", "\"force-mom-rfile\"\n\"Iteration\" \"force-x etc..\"\n(\"Iteration\" \"force-x\" \"force-y\" \"force-z\" \"moment-x\" \"moment-y\" \"moment-z\")\n")], &["ingest", "b", "-o", "s.csv"], &["r0_xpos_0.3-rfile.out"]),
+    case(3, "report nan in middle", &[Sub("b/runs/r0_xpos_0.3-rfile.out", "\n5 ", "\n5 nan ")], &["ingest", "b", "-o", "s.csv"], &["r0_xpos_0.3-rfile.out", "line"]),
+    case(5, "report binary", &[Bytes("b/runs/r0_xpos_0.3-rfile.out", &[0, 1, 2, 3, 0, 1, 2, 3])], &["ingest", "b", "-o", "s.csv"], &["r0_xpos_0.3-rfile.out"]),
+    case(3, "report empty", &[Put("b/runs/r0_xpos_0.3-rfile.out", "")], &["ingest", "b", "-o", "s.csv"], &["r0_xpos_0.3-rfile.out"]),
+    case(8, "report missing moment column", &[Sub("b/runs/r0_xpos_0.3-rfile.out", "\"moment-z\")", "\"other-z\")")], &["ingest", "b", "-o", "s.csv"], &["r0_xpos_0.3-rfile.out", "mz"]),
+    case(5, "report text value", &[Sub("b/runs/r0_xpos_0.3-rfile.out", "\n7 ", "\n7 abc")], &["ingest", "b", "-o", "s.csv"], &["r0_xpos_0.3-rfile.out", "line"]),
+    case(8, "report bad continuation", &[Put("b/runs/r0_xpos_0.3-rfile_1.out", "garbage\n1 2 3\n")], &["ingest", "b", "-o", "s.csv"], &["r0_xpos_0.3-rfile_1.out"]),
+    case(5, "frp two-number vector", &[Sub("b/runs/r-7.5_zneg_0.6.frp", "Net                       (-0.066780109 0.00048095064 -25.173108)", "Net                       (-0.066780109 0.00048095064)")], &["ingest", "b", "-o", "s.csv"], &["r-7.5_zneg_0.6.frp", "line"]),
+    case(5, "frp centre two numbers", &[Sub("b/runs/r-7.5_zneg_0.6.frp", "Moment Center (-0.6 0 0)", "Moment Center (-0.6 0)")], &["ingest", "b", "-o", "s.csv"], &["r-7.5_zneg_0.6.frp", "line"]),
+    case(5, "frp lbf", &[Sub("b/runs/r-7.5_zneg_0.6.frp", "Forces [N]", "Forces [lbf]")], &["ingest", "b", "-o", "s.csv"], &["r-7.5_zneg_0.6.frp", "lbf"]),
+    case(3, "frp no net", &[Sub("b/runs/r-7.5_zneg_0.6.frp", "Net                       (-0.066780109 0.00048095064 -25.173108)       (-0.011784725 8.4873642e-05 -4.4423132)       (-0.078564835 0.00056582428 -29.615421)\n", "")], &["ingest", "b", "-o", "s.csv"], &["r-7.5_zneg_0.6.frp"]),
+    case(3, "frp nan", &[Sub("b/runs/r-7.5_zneg_0.6.frp", "(-0.078564835 0.00056582428 -29.615421)", "(nan 0.00056582428 -29.615421)")], &["ingest", "b", "-o", "s.csv"], &["r-7.5_zneg_0.6.frp", "line"]),
+    case(3, "xy nan", &[Sub("b/runs/r-5_zpos_0.3.xy", "2\t0.488347", "2\tnan")], &["ingest", "b", "-o", "s.csv"], &["r-5_zpos_0.3.xy", "line"]),
+    case(3, "xy no data", &[Put("b/runs/r-5_zpos_0.3.xy", "(title \"Force and moment history\")\n(labels \"Iteration\" \"force\")\n")], &["ingest", "b", "-o", "s.csv"], &["r-5_zpos_0.3.xy"]),
+    case(3, "hull zero radius", &[Put("h.toml", "name = \"h\"\n[[piece]]\nkind = \"cylinder\"\nx0 = -0.6\nx1 = 0.6\nr = 0.0\n")], &["buoyancy", "--hull", "h.toml", "-o", "t.json"], &["h.toml", "r"]),
+    case(3, "hull negative radius", &[Put("h.toml", "name = \"h\"\n[[piece]]\nkind = \"cylinder\"\nx0 = -0.6\nx1 = 0.6\nr = -0.06875\n")], &["buoyancy", "--hull", "h.toml", "-o", "t.json"], &["h.toml"]),
+    case(3, "hull reversed", &[Put("h.toml", "name = \"h\"\n[[piece]]\nkind = \"cylinder\"\nx0 = 0.6\nx1 = -0.6\nr = 0.06875\n")], &["buoyancy", "--hull", "h.toml", "-o", "t.json"], &["h.toml"]),
+    case(3, "hull unknown kind", &[Put("h.toml", "name = \"h\"\n[[piece]]\nkind = \"sphere\"\nx0 = -0.6\nx1 = 0.6\nr = 0.06875\n")], &["buoyancy", "--hull", "h.toml", "-o", "t.json"], &["h.toml", "line"]),
+    case(4, "hull mm", &[Put("h.toml", "name = \"h\"\n[[piece]]\nkind = \"cylinder\"\nx0 = -600.0\nx1 = 600.0\nr = 68.75\n")], &["buoyancy", "--hull", "h.toml", "-o", "t.json"], &["h.toml", "millimetres?"]),
+    case(3, "hull gap", &[Put("h.toml", "name = \"h\"\n[[piece]]\nkind = \"cylinder\"\nx0 = -0.6\nx1 = 0.6\nr = 0.06875\n[[piece]]\nkind = \"cylinder\"\nx0 = 0.7\nx1 = 0.9\nr = 0.06875\n")], &["buoyancy", "--hull", "h.toml", "-o", "t.json"], &["h.toml"]),
+    case(3, "hull nan", &[Put("h.toml", "name = \"h\"\n[[piece]]\nkind = \"cylinder\"\nx0 = -0.6\nx1 = 0.6\nr = nan\n")], &["buoyancy", "--hull", "h.toml", "-o", "t.json"], &["h.toml"]),
+    case(3, "hull unknown key", &[Put("h.toml", "name = \"h\"\n[[piece]]\nkind = \"cylinder\"\nx0 = -0.6\nx1 = 0.6\nr = 0.06875\ncolour = \"red\"\n")], &["buoyancy", "--hull", "h.toml", "-o", "t.json"], &["h.toml", "colour"]),
+    case(3, "hull no pieces", &[Put("h.toml", "name = \"h\"\n")], &["buoyancy", "--hull", "h.toml", "-o", "t.json"], &["h.toml"]),
+    case(8, "offsets missing csv", &[Put("o.toml", "name = \"o\"\n[[piece]]\nkind = \"offsets\"\nfile = \"o.csv\"\n")], &["buoyancy", "--hull", "o.toml", "-o", "t.json"], &["o.csv"]),
+    case(8, "offsets nan", &[Put("o.toml", "name = \"o\"\n[[piece]]\nkind = \"offsets\"\nfile = \"o.csv\"\n"), Put("o.csv", "x_m,r_m\n-0.6,0\n-0.5,0.05\n0,nan\n0.5,0.05\n0.6,0\n")], &["buoyancy", "--hull", "o.toml", "-o", "t.json"], &["o.csv", "line"]),
+    case(8, "offsets non-increasing", &[Put("o.toml", "name = \"o\"\n[[piece]]\nkind = \"offsets\"\nfile = \"o.csv\"\n"), Put("o.csv", "x_m,r_m\n-0.6,0\n-0.7,0.05\n0,0.06875\n0.5,0.05\n0.6,0\n")], &["buoyancy", "--hull", "o.toml", "-o", "t.json"], &["o.csv", "line"]),
+    case(8, "offsets negative r", &[Put("o.toml", "name = \"o\"\n[[piece]]\nkind = \"offsets\"\nfile = \"o.csv\"\n"), Put("o.csv", "x_m,r_m\n-0.6,0\n-0.5,-0.05\n0,0.06875\n0.5,0.05\n0.6,0\n")], &["buoyancy", "--hull", "o.toml", "-o", "t.json"], &["o.csv", "line"]),
+    case(8, "offsets text", &[Put("o.toml", "name = \"o\"\n[[piece]]\nkind = \"offsets\"\nfile = \"o.csv\"\n"), Put("o.csv", "x_m,r_m\n-0.6,0\n-0.5,abc\n0,0.06875\n0.5,0.05\n0.6,0\n")], &["buoyancy", "--hull", "o.toml", "-o", "t.json"], &["o.csv", "line"]),
+    case(5, "offsets one column", &[Put("o.toml", "name = \"o\"\n[[piece]]\nkind = \"offsets\"\nfile = \"o.csv\"\n"), Put("o.csv", "x_m,r_m\n-0.6,0\n-0.5\n0,0.06875\n0.5,0.05\n0.6,0\n")], &["buoyancy", "--hull", "o.toml", "-o", "t.json"], &["o.csv", "line"]),
+    case(8, "offsets one station", &[Put("o.toml", "name = \"o\"\n[[piece]]\nkind = \"offsets\"\nfile = \"o.csv\"\n"), Put("o.csv", "x_m,r_m\n0,0.05\n")], &["buoyancy", "--hull", "o.toml", "-o", "t.json"], &["o.csv"]),
+    case(5, "stl truncated", &[Cut("m.stl", 50)], &["buoyancy", "--stl", "m.stl", "-o", "t.json"], &["m.stl", "header says"]),
+    case(6, "stl ascii syntax", &[Fixture("x.stl", "ascii-syntax.stl")], &["buoyancy", "--stl", "x.stl", "-o", "t.json"], &["x.stl", "line"]),
+    case(6, "stl open", &[Fixture("x.stl", "open.stl")], &["buoyancy", "--stl", "x.stl", "-o", "t.json"], &["x.stl"]),
+    case(6, "stl two shells coplanar", &[Fixture("x.stl", "two-shells-coplanar.stl")], &["buoyancy", "--stl", "x.stl", "-o", "t.json"], &["x.stl"]),
+    case(4, "stl scaled 1e36", &[Fixture("x.stl", "scaled-1e36.stl")], &["buoyancy", "--stl", "x.stl", "-o", "t.json"], &["x.stl"]),
+    case(6, "stl empty solid", &[Fixture("x.stl", "empty-solid.stl")], &["buoyancy", "--stl", "x.stl", "-o", "t.json"], &["x.stl"]),
+    case(6, "stl nan vertex", &[Fixture("x.stl", "nan-vertex.stl")], &["buoyancy", "--stl", "x.stl", "-o", "t.json"], &["x.stl", "line"]),
+    case(6, "stl inverted", &[Fixture("x.stl", "inverted.stl")], &["buoyancy", "--stl", "x.stl", "-o", "t.json"], &["x.stl"]),
+    case(8, "scenario nan position", &[Sub("s.toml", "position_m = [0.0, 0.0, 1.0]", "position_m = [nan, 0.0, 1.0]")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "position_m"]),
+    case(3, "scenario negative duration", &[Sub("s.toml", "duration_s = 2.0", "duration_s = -2.0")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "duration_s"]),
+    case(3, "scenario zero step", &[Sub("s.toml", "step_s = 0.005", "step_s = 0.0")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "step_s"]),
+    case(3, "scenario integrator", &[Sub("s.toml", "integrator = \"rk4\"", "integrator = \"euler\"")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "line"]),
+    case(3, "scenario coefficients missing", &[Sub("s.toml", "coefficients = \"example.json\"", "coefficients = \"none.json\"")], &["simulate", "s.toml", "-o", "t.csv"], &["none.json"]),
+    case(3, "scenario damping", &[Sub("s.toml", "damping = \"cfd\"", "damping = \"foo\"")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "line"]),
+    case(8, "scenario unknown key", &[Append("s.toml", "colour = 1\n")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml"]),
+    case(5, "scenario euler two", &[Sub("s.toml", "euler_deg = [0.0, 0.0, 0.0]", "euler_deg = [0.0, 0.0]")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "line"]),
+    case(3, "scenario zero rate", &[Sub("s.toml", "output_rate_hz = 10.0", "output_rate_hz = 0.0")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "output_rate_hz"]),
+    case(3, "scenario event nan", &[Append("s.toml", "\n[[event]]\nt_s = 1.0\naction = \"rudder\"\nvalue = nan\n")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "value"]),
+    case(3, "scenario event action", &[Append("s.toml", "\n[[event]]\nt_s = 1.0\naction = \"jump\"\nvalue = 1\n")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "line"]),
+    case(3, "scenario rudder 1e300", &[Append("s.toml", "\n[[event]]\nt_s = 1.0\naction = \"rudder\"\nvalue = 1e300\n")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "value"]),
+    case(4, "scenario depth 1e6", &[Sub("s.toml", "position_m = [0.0, 0.0, 1.0]", "position_m = [0.0, 0.0, 1e6]")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "position_m"]),
+    case(3, "scenario event time negative", &[Append("s.toml", "\n[[event]]\nt_s = -1.0\naction = \"rudder\"\nvalue = 5\n")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "t_s"]),
+    case(8, "coef not json", &[Put("example.json", "not json")], &["simulate", "s.toml", "-o", "t.csv"], &["example.json", "line"]),
+    case(8, "coef missing key", &[Sub("example.json", "\"density_kg_m3\": 1025.0,", "")], &["simulate", "s.toml", "-o", "t.csv"], &["example.json", "density_kg_m3"]),
+    case(8, "coef wrong type", &[Sub("example.json", "\"rudder_deg\": 0.0,", "\"rudder_deg\": \"zero\",")], &["simulate", "s.toml", "-o", "t.csv"], &["example.json", "rudder_deg", "line"]),
+    case(3, "coef negative added mass", &[Sub("example.json", "1.3474349068150244", "-1.3474349068150244")], &["simulate", "s.toml", "-o", "t.csv"], &["example.json", "added_mass"]),
+    case(8, "coef version", &[Sub("example.json", "\"version\": 4", "\"version\": 99")], &["simulate", "s.toml", "-o", "t.csv"], &["example.json", "version"]),
+    case(8, "coef schema", &[Sub("example.json", "\"schema\": \"hydrofit.coefficients\"", "\"schema\": \"other\"")], &["simulate", "s.toml", "-o", "t.csv"], &["example.json", "schema"]),
+    case(3, "coef density nan-ish", &[Sub("example.json", "\"density_kg_m3\": 1025.0", "\"density_kg_m3\": 1e300")], &["simulate", "s.toml", "-o", "t.csv"], &["example.json", "density"]),
+    case(8, "coef null", &[Sub("example.json", "1.3474349068150244", "null")], &["simulate", "s.toml", "-o", "t.csv"], &["example.json", "line"]),
+    case(5, "coef truncated", &[Keep("example.json", 5000)], &["simulate", "s.toml", "-o", "t.csv"], &["example.json", "line"]),
+    case(4, "cli threads 0", &[], &["buoyancy", "--stl", "m.stl", "--threads", "0", "-o", "t.json"], &["threads"]),
+    case(3, "cli cog one value", &[], &["equilibrium", "--cog", "0.1"], &["cog"]),
+    case(4, "cli panels huge", &[], &["added-mass", "--panels", "1000000000", "-o", "a.json"], &["panels"]),
+    case(3, "cli fit missing folder", &[], &["fit", "nofolder", "-o", "c.json"], &["nofolder"]),
+    case(3, "cli simulate missing", &[], &["simulate", "none.toml", "-o", "t.csv"], &["none.toml"]),
+    case(3, "cli unknown option", &[], &["fit", "b", "--colour"], &["colour"]),
+    case(1, "cli synth non-empty", &[], &["synth", "b"], &["b"]),
+    case(1, "cli output is dir", &[], &["ingest", "b", "-o", "b"], &["b"]),
+    case(1, "cli output is input", &[], &["ingest", "b", "-o", "b/cases.csv"], &["cases.csv"]),
+    case(3, "cli manoeuvres missing coef", &[Sub("s.toml", "coefficients = \"example.json\"", "coefficients = \"none.json\"")], &["manoeuvres", "s.toml", "-o", "man"], &["none.json"]),
+    case(3, "cli mass nan", &[], &["equilibrium", "--mass", "nan"], &["finite"]),
+    case(3, "cli buoyancy step 0", &[], &["buoyancy", "--hull", "h.toml", "--z-step", "0", "-o", "t.json"], &["step"]),
+];
+
+/// Every file below `dir` with a hash of its bytes (or its kind, for a special file).
+fn snapshot(dir: &Path) -> BTreeMap<PathBuf, u64> {
+    use std::hash::{Hash, Hasher};
+    let mut out = BTreeMap::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap().flatten() {
+            let p = e.path();
+            let t = std::fs::symlink_metadata(&p).unwrap().file_type();
+            if t.is_dir() {
+                stack.push(p);
+                continue;
+            }
+            let mut h = std::collections::hash_map::DefaultHasher::new();
+            if t.is_file() {
+                std::fs::read(&p).unwrap().hash(&mut h);
+            } else {
+                "special".hash(&mut h);
+            }
+            out.insert(p.strip_prefix(dir).unwrap().to_path_buf(), h.finish());
+        }
+    }
+    out
+}
+
+/// The folder every case starts from.
+fn inputs() -> tempfile::TempDir {
+    let root = crate::root();
+    let dir = tempfile::tempdir().unwrap();
+    let b = dir.path().join("b");
+    let sub = crate::example_subset("0", "x", "[grid]\nallow_partial = true\n");
+    let copy = |from: &Path, to: &Path| {
+        std::fs::create_dir_all(to.parent().unwrap()).unwrap();
+        std::fs::copy(from, to).unwrap();
+    };
+    for rel in snapshot(sub.path()).keys() {
+        copy(&sub.path().join(rel), &b.join(rel));
+    }
+    // A force report and an XY file among the report files.
+    let mut cases = std::fs::read_to_string(b.join("cases.csv")).unwrap();
+    for (file, row) in [
+        ("runs/r-7.5_zneg_0.6.frp", "-7.5,z,-,0.6"),
+        ("runs/r-5_zpos_0.3.xy", "-5,z,+,0.3"),
+    ] {
+        copy(&root.join("cfd_results/example").join(file), &b.join(file));
+        cases.push_str(&format!("{file},{row}\n"));
+    }
+    std::fs::write(b.join("cases.csv"), cases).unwrap();
+    copy(
+        &root.join("coefficients/example.json"),
+        &dir.path().join("example.json"),
+    );
+    let scenario = std::fs::read_to_string(root.join("hydrosim/scenarios/float-level.toml"))
+        .unwrap()
+        .replace("../../coefficients/example.json", "example.json")
+        .replace("duration_s = 300.0", "duration_s = 2.0");
+    crate::write(dir.path(), "s.toml", &scenario);
+    crate::write(
+        dir.path(),
+        "h.toml",
+        "name = \"h\"\n[[piece]]\nkind = \"cylinder\"\nx0 = -0.6\nx1 = 0.6\nr = 0.06875\n",
+    );
+    copy(
+        &root.join("coefficients/hull-report-cylinder.stl"),
+        &dir.path().join("m.stl"),
+    );
+    copy(
+        &root.join("tests/fixtures/cad-closed-form.csv"),
+        &dir.path().join("c.csv"),
+    );
+    dir
+}
+
+fn apply(dir: &Path, e: &Edit) {
+    let path = |p: &str| dir.join(p);
+    match *e {
+        Sub(p, from, to) => {
+            let text = std::fs::read_to_string(path(p)).unwrap();
+            let new = text.replacen(from, to, 1);
+            assert_ne!(new, text, "the edit of {p} did not apply: '{from}'");
+            std::fs::write(path(p), new).unwrap();
+        }
+        Append(p, t) => {
+            let text = std::fs::read_to_string(path(p)).unwrap();
+            std::fs::write(path(p), format!("{text}{t}")).unwrap();
+        }
+        Put(p, t) => {
+            crate::write(dir, p, t);
+        }
+        Bytes(p, b) => std::fs::write(path(p), b).unwrap(),
+        Fixture(p, name) => {
+            let from = crate::root().join("tests/fixtures/bad-input").join(name);
+            std::fs::copy(from, path(p)).unwrap();
+        }
+        Remove(p) => std::fs::remove_file(path(p)).unwrap(),
+        Cut(p, n) => {
+            let b = std::fs::read(path(p)).unwrap();
+            std::fs::write(path(p), &b[..b.len() - n]).unwrap();
+        }
+        Keep(p, n) => {
+            let b = std::fs::read(path(p)).unwrap();
+            std::fs::write(path(p), &b[..n]).unwrap();
+        }
+    }
+}
+
+/// Whether `err` names a line: `file:N:` or `line N`.
+fn names_a_line(err: &str) -> bool {
+    let b = err.as_bytes();
+    (1..b.len()).any(|i| b[i - 1] == b':' && b[i].is_ascii_digit()) || err.contains("line ")
+}
+
+#[test]
+fn every_bad_input_exits_2_names_the_place_and_leaves_the_folder_as_it_was() {
+    assert!(CASES.len() >= 100, "{} cases", CASES.len());
+    for class in [1, 3, 4, 5, 6, 8] {
+        assert!(CASES.iter().any(|c| c.class == class), "class {class}");
+    }
+    let template = inputs();
+    let mut failures = Vec::new();
+    for c in CASES {
+        let dir = tempfile::tempdir().unwrap();
+        for rel in snapshot(template.path()).keys() {
+            let to = dir.path().join(rel);
+            std::fs::create_dir_all(to.parent().unwrap()).unwrap();
+            std::fs::copy(template.path().join(rel), to).unwrap();
+        }
+        for e in c.edits {
+            apply(dir.path(), e);
+        }
+        let before = snapshot(dir.path());
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_hydrofit"))
+            .current_dir(dir.path())
+            .args(c.args)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        let named = c.expected.iter().all(|x| match *x {
+            "line" => names_a_line(&err),
+            x => err.contains(x),
+        });
+        let same = before == snapshot(dir.path());
+        if o.status.code() != Some(2) || !named || !same {
+            failures.push(format!(
+                "class {} '{}' ({:?}): exit {:?}, folder {}, error: {}",
+                c.class,
+                c.label,
+                c.args,
+                o.status.code(),
+                if same { "unchanged" } else { "CHANGED" },
+                err.trim()
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
