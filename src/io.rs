@@ -8,7 +8,12 @@
 //! waits until the command has succeeded: a command that fails leaves no new file and every
 //! file it would have replaced as it was. Temporaries of killed runs (`.NAME.tmp-PID...`
 //! whose process no longer exists) are removed from a folder the first time a command
-//! writes there.
+//! writes there. A command with several outputs journals its renames first
+//! (`.hydrofit-journal-PID` in each destination folder), so that one killed between two
+//! renames is finished by the next command that writes in one of those folders: the
+//! outputs are the previous complete set or the new one, never a mixture past that.
+//! `HYDROFIT_FAULT=write:K` (the K-th output fails) and `rename:K` (abort before the K-th
+//! rename) let the tests fail a command at each of these points.
 
 use crate::error::{Error, Result};
 use crate::session::{Session, CLEANED, SESSION};
@@ -30,27 +35,137 @@ pub fn guarded<T>(defer: bool, f: impl FnOnce() -> Result<T>) -> Result<T> {
     });
     let out = f();
     let session = SESSION.with(|s| s.borrow_mut().take()).unwrap_or_default();
-    let mut pending = session.pending.into_iter();
+    let pending = session.pending.into_iter();
     // A failed check (exit code 1) is a complete result: its outputs are the evidence.
     let complete = match &out {
         Ok(_) => true,
         Err(e) => matches!(e.kind, crate::error::ErrorKind::CheckFailed(_)),
     };
     if complete {
-        for (tmp, dest) in pending.by_ref() {
-            if let Err(e) = std::fs::rename(&tmp, &dest) {
-                let _ = std::fs::remove_file(&tmp);
-                for (t, _) in pending {
-                    let _ = std::fs::remove_file(t);
-                }
-                return Err(Error::io(&dest, e));
-            }
-        }
+        let pending: Vec<(PathBuf, PathBuf)> = pending.collect();
+        return commit(&pending).and(out);
     }
     for (tmp, _) in pending {
         let _ = std::fs::remove_file(tmp);
     }
     out
+}
+
+/// The journal of a commit in progress, in every folder it writes to: `.hydrofit-journal-PID`.
+const JOURNAL: &str = ".hydrofit-journal-";
+
+/// Put every finished temporary in place. With more than one, a journal listing them all is
+/// written first (complete and synced) into each destination folder, so that a process
+/// killed between two renames leaves the means to finish: the next command that writes in
+/// one of those folders completes the renames ([`roll_forward`]) before anything else, and
+/// the set of outputs is never left half old and half new for longer than that.
+fn commit(pending: &[(PathBuf, PathBuf)]) -> Result<()> {
+    let journals = if pending.len() > 1 {
+        write_journals(pending)?
+    } else {
+        Vec::new()
+    };
+    let mut failed = None;
+    for (k, (tmp, dest)) in pending.iter().enumerate() {
+        fault(Fault::KillBeforeRename, k + 1);
+        if let Err(e) = std::fs::rename(tmp, dest) {
+            let _ = std::fs::remove_file(tmp);
+            failed.get_or_insert(Error::io(dest, e));
+        }
+    }
+    for j in journals {
+        let _ = std::fs::remove_file(j);
+    }
+    failed.map_or(Ok(()), Err)
+}
+
+/// Write the journal of `pending` into each destination folder (through a `.part` file, so a
+/// journal that exists is complete); returns their paths.
+fn write_journals(pending: &[(PathBuf, PathBuf)]) -> Result<Vec<PathBuf>> {
+    let abs = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+    let mut folders: Vec<PathBuf> = pending
+        .iter()
+        .map(|(_, d)| match d.parent() {
+            Some(p) if !p.as_os_str().is_empty() => abs(p),
+            _ => abs(Path::new(".")),
+        })
+        .collect();
+    folders.sort();
+    folders.dedup();
+    let name = format!("{JOURNAL}{}", std::process::id());
+    let journals: Vec<PathBuf> = folders.iter().map(|f| f.join(&name)).collect();
+    let mut text = String::new();
+    for j in &journals {
+        text.push_str(&format!("journal\t{}\n", j.display()));
+    }
+    for (tmp, dest) in pending {
+        text.push_str(&format!(
+            "rename\t{}\t{}\n",
+            abs(tmp).display(),
+            abs(dest).display()
+        ));
+    }
+    for j in &journals {
+        let part = j.with_extension("part");
+        let written = (|| {
+            let mut f = std::fs::File::create(&part)?;
+            f.write_all(text.as_bytes())?;
+            f.sync_all()?;
+            std::fs::rename(&part, j)
+        })();
+        written.map_err(|e| Error::io(j, e))?;
+    }
+    Ok(journals)
+}
+
+/// Finish the commit a killed process left journalled at `journal`: rename each of its
+/// temporaries that still exists, then remove every copy of the journal.
+fn roll_forward(journal: &Path) {
+    let Ok(text) = std::fs::read_to_string(journal) else {
+        return;
+    };
+    let mut copies = vec![journal.to_path_buf()];
+    for line in text.lines() {
+        let f: Vec<&str> = line.split('\t').collect();
+        match f.as_slice() {
+            ["journal", p] => copies.push(PathBuf::from(p)),
+            ["rename", tmp, dest] if Path::new(tmp).exists() => {
+                let _ = std::fs::rename(tmp, dest);
+            }
+            _ => {}
+        }
+    }
+    for c in copies {
+        let _ = std::fs::remove_file(c);
+    }
+}
+
+/// Where a test may make a command fail (`HYDROFIT_FAULT=write:K` or `rename:K`): the K-th
+/// output fails as a full disk would, or the process aborts (as `kill -9` would end it)
+/// just before the K-th rename of its commit. Unset, nothing happens.
+#[derive(Clone, Copy, PartialEq)]
+enum Fault {
+    /// `write:K`.
+    Write,
+    /// `rename:K`.
+    KillBeforeRename,
+}
+
+/// Whether the fault `kind` is asked for at its `k`-th occasion (a kill happens here).
+fn fault(kind: Fault, k: usize) -> bool {
+    let Ok(v) = std::env::var("HYDROFIT_FAULT") else {
+        return false;
+    };
+    let want = match v.split_once(':') {
+        Some(("write", n)) => (Fault::Write, n.parse::<usize>().ok()),
+        Some(("rename", n)) => (Fault::KillBeforeRename, n.parse::<usize>().ok()),
+        _ => return false,
+    };
+    let hit = want.0 == kind && want.1 == Some(k);
+    if hit && kind == Fault::KillBeforeRename {
+        std::process::abort();
+    }
+    hit
 }
 
 /// The canonical form of an output path that may not exist yet: its folder's canonical path
@@ -103,6 +218,18 @@ pub fn check_output(path: &Path) -> Result<()> {
 
 /// Put the finished temporary `tmp` at `dest`: now, or at the end of a deferring command.
 pub fn finish_output(tmp: &Path, dest: &Path) -> Result<()> {
+    let k = OUTPUTS.with(|n| {
+        let mut n = n.borrow_mut();
+        *n += 1;
+        *n
+    });
+    if fault(Fault::Write, k) {
+        let _ = std::fs::remove_file(tmp);
+        return Err(Error::io(
+            dest,
+            std::io::Error::other("injected write fault (HYDROFIT_FAULT)"),
+        ));
+    }
     let deferred = SESSION.with(|s| match s.borrow_mut().as_mut() {
         Some(s) if s.defer => {
             // Written twice in one command: the later version wins.
@@ -122,6 +249,11 @@ pub fn finish_output(tmp: &Path, dest: &Path) -> Result<()> {
         })?;
     }
     Ok(())
+}
+
+thread_local! {
+    /// Outputs finished by this process, for [`Fault::Write`].
+    static OUTPUTS: std::cell::RefCell<usize> = const { std::cell::RefCell::new(0) };
 }
 
 /// The temporary beside `path` that this process writes it through: `.NAME.tmp-PID` plus
@@ -150,12 +282,32 @@ fn remove_stale_temporaries(dir: &Path) {
         return;
     };
     let me = std::process::id();
-    for e in entries.flatten() {
+    let entries: Vec<_> = entries.flatten().collect();
+    let dead = |pid: u32| pid != me && !Path::new(&format!("/proc/{pid}")).exists();
+    // A killed commit's journal first: its temporaries are finished outputs.
+    for e in &entries {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let Some(tail) = name.strip_prefix(JOURNAL) else {
+            continue;
+        };
+        let (pid, part) = match tail.strip_suffix(".part") {
+            Some(p) => (p, true),
+            None => (tail, false),
+        };
+        match pid.parse::<u32>() {
+            Ok(pid) if dead(pid) && part => {
+                let _ = std::fs::remove_file(e.path());
+            }
+            Ok(pid) if dead(pid) => roll_forward(&e.path()),
+            _ => {}
+        }
+    }
+    for e in entries {
         let name = e.file_name().to_string_lossy().into_owned();
         let Some(pid) = stale_pid(&name) else {
             continue;
         };
-        if pid != me && !Path::new(&format!("/proc/{pid}")).exists() {
+        if dead(pid) {
             let _ = std::fs::remove_file(e.path());
         }
     }

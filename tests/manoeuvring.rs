@@ -437,3 +437,82 @@ fn a_coefficient_file_whose_positive_rudder_turns_to_port_flies_every_zig_zag() 
     assert_eq!(port, starboard);
     assert!(pages[0].contains("turn the bow to port for a positive angle"));
 }
+
+/// `cargo test --release -- --ignored fifty`: 50 coefficient files fitted from independent
+/// noise seeds of the realistic campaign (seeds 3000 to 3049, combined-motion runs
+/// included), each flown through the standard manoeuvres: every one runs to completion, the
+/// zig-zags reach their overshoots and the rudder turns the robot in every turning circle.
+/// About two minutes on two cores, so not in the default run.
+#[test]
+#[ignore]
+fn fifty_independently_fitted_files_fly_every_standard_manoeuvre() {
+    let root = crate::root();
+    let scenario =
+        std::fs::read_to_string(root.join("hydrosim/scenarios/surface-rudder0.toml")).unwrap();
+    let hydrofit = |dir: &std::path::Path, args: &[&str]| {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_hydrofit"))
+            .current_dir(dir)
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    };
+    let fly = |seed: u64| -> String {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        let s = seed.to_string();
+        hydrofit(
+            d,
+            &["synth", "b", "--realistic", "--manoeuvring", "--seed", &s],
+        );
+        hydrofit(d, &["fit", "b", "-o", "c.json", "--report-dir", "rep"]);
+        let text = scenario.replace("../../coefficients/example.json", "c.json");
+        crate::write(d, "s.toml", &text);
+        hydrofit(d, &["manoeuvres", "s.toml", "-o", "m"]);
+        std::fs::read_to_string(d.join("m/manoeuvres.md")).unwrap()
+    };
+    let pages: Vec<(u64, String)> = std::thread::scope(|sc| {
+        let handles: Vec<_> = (0..2u64)
+            .map(|t| {
+                sc.spawn(move || {
+                    (3000 + t..3050)
+                        .step_by(2)
+                        .map(|seed| (seed, fly(seed)))
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().unwrap())
+            .collect()
+    });
+    assert_eq!(pages.len(), 50);
+    for (seed, page) in &pages {
+        let zig: Vec<&str> = page
+            .split("## Zig-zags")
+            .nth(1)
+            .unwrap()
+            .lines()
+            .filter(|l| l.starts_with("| 10/"))
+            .collect();
+        assert_eq!(zig.len(), 2, "seed {seed}: {page}");
+        assert!(
+            zig.iter().all(|l| !l.contains("not reached")),
+            "seed {seed}: {zig:?}"
+        );
+        let turns: Vec<&str> = page
+            .lines()
+            .filter(|l| l.starts_with("| -10 |") || l.starts_with("| -5 |"))
+            .collect();
+        assert!(turns.len() >= 2, "seed {seed}");
+        assert!(
+            turns.iter().all(|l| !l.contains("not reached")),
+            "seed {seed}: {turns:?}"
+        );
+    }
+}

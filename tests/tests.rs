@@ -5,6 +5,7 @@ mod bad_inputs;
 mod batch;
 mod captive;
 mod cli;
+mod commit;
 mod fit;
 mod manoeuvring;
 mod mesh;

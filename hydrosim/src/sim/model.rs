@@ -206,14 +206,18 @@ impl Model {
     pub(super) fn damping(&self, y: &State) -> Result<[f64; 6], SimError> {
         let nu = y.velocity;
         let measured = self.measured_planes_at(&nu);
+        // The rudder stops at its limit: an integrator's stage a rounding error beyond it
+        // (10.000003 degrees was seen) is the stop, and stays inside the measured range.
+        let limit = self.robot.rudder_limit_deg.to_radians();
+        let delta = y.rudder_rad.clamp(-limit, limit);
         // The lift model's rudder is in this crate's sign: the file's angle turned into it.
         let lift = self
             .lift
-            .force_in(nu, self.rudder_sign * y.rudder_rad, measured.complement());
+            .force_in(nu, self.rudder_sign * delta, measured.complement());
         let base = match &self.damping {
             Damping::Cfd(f) => {
                 let mut t = f
-                    .damping(nu, y.rudder_rad)
+                    .damping(nu, delta)
                     .map_err(|e| SimError::Coefficients(e.to_string()))?;
                 if let Some(m) = &f.manoeuvring {
                     let d = m.force(nu, measured);
@@ -224,7 +228,7 @@ impl Model {
                 t
             }
             Damping::Analytic(m) => {
-                let t = m.force(y.rudder_rad, [nu[0], nu[1], nu[2]]);
+                let t = m.force(delta, [nu[0], nu[1], nu[2]]);
                 let rd = m.rotational_damping();
                 std::array::from_fn(|i| {
                     if i < 3 {
