@@ -58,8 +58,8 @@ pub enum RestoringChoice {
     None,
 }
 
-/// The most output rows a scenario may ask for (`duration_s x output_rate_hz`): a row is
-/// about 400 bytes, so 1e6 rows are about 0.4 GB.
+/// The most output rows a scenario may ask for (`duration_s x output_rate_hz`): a run at
+/// this cap and [`MAX_STEPS`] peaks at about 1.1 GB (the rows, their CSV and plot), measured.
 pub const MAX_OUTPUT_ROWS: f64 = 1e6;
 
 /// The most fixed steps a scenario may ask for (`duration_s / step_s` with RK4): 2e7 steps
@@ -327,7 +327,7 @@ impl Scenario {
         let rows = self.duration_s * self.output_rate_hz;
         if rows.is_nan() || rows > MAX_OUTPUT_ROWS {
             return Err(format!(
-                "duration_s x output_rate_hz = {rows:.3e} output rows, beyond the cap of {MAX_OUTPUT_ROWS:.0e} (about 0.4 GB of trajectory): lower output_rate_hz or duration_s"
+                "duration_s x output_rate_hz = {rows:.3e} output rows, beyond the cap of {MAX_OUTPUT_ROWS:.0e} (about 1 GB at peak): lower output_rate_hz or duration_s"
             )
             .into());
         }

@@ -321,7 +321,7 @@ impl BatchConfig {
         }
         if !(16..=4000).contains(&self.added_mass.panels) {
             return bad(format!(
-                "added_mass.panels must be 16 to 4000 (the command line's cap: 4000 panels and their half take a few seconds; more only costs), found {}",
+                "added_mass.panels must be 16 to 4000 (the command line's cap: 4000 panels and their half take about 45 s and 0.5 GB; more only costs), found {}",
                 self.added_mass.panels
             ));
         }

@@ -7,9 +7,9 @@ use crate::tables::{self, crosscheck, mesh};
 use hydrosim::hydrostatics::Displacement;
 use std::path::{Path, PathBuf};
 
-/// The most poses a mesh table may have (depths x pitches x heels): each pose holds ten
-/// numbers, so 1.5e7 poses are about 1 GB. A hull table (three numbers a pose) has the
-/// same cap: 1.5e7 poses are about 360 MB and a minute of quadrature.
+/// The most poses a mesh table may have (depths x pitches x heels): a mesh table at this cap
+/// takes about 45 s on two cores and peaks at 4.7 GB (the poses, their JSON and CSV),
+/// measured; a hull table (three numbers a pose) has the same cap, about 16 s and 1.9 GB.
 const MAX_MESH_POSES: f64 = 1.5e7;
 
 fn stem(p: &Path) -> String {
@@ -39,7 +39,7 @@ pub(super) fn buoyancy(a: &BuoyancyArgs) -> crate::Result<()> {
             hull.unwrap_or(Path::new("hull")),
             None,
             format!(
-                "the table has {} depths x {} pitches = {poses:.3e} poses, beyond the cap of {MAX_MESH_POSES:.1e} (about 360 MB of table): the hull reaches {:.1} m from CO (in millimetres? scale by 0.001)",
+                "the table has {} depths x {} pitches = {poses:.3e} poses, beyond the cap of {MAX_MESH_POSES:.1e} (at the cap about 16 s and 1.9 GB at peak): the hull reaches {:.1} m from CO (in millimetres? scale by 0.001)",
                 z.n, t.n, h.bounding_radius()
             ),
         ));
@@ -132,7 +132,7 @@ fn heel_axis(
             path,
             None,
             format!(
-                "the table has {} depths x pitches and {} heels = {poses:.3e} poses, beyond the cap of {MAX_MESH_POSES:.1e} (about 1 GB of table): use a coarser --heel-deg step",
+                "the table has {} depths x pitches and {} heels = {poses:.3e} poses, beyond the cap of {MAX_MESH_POSES:.1e} (at the cap about 45 s and 4.7 GB at peak): use a coarser --heel-deg step",
                 depth_pitch, heel.n
             ),
         ));

@@ -132,6 +132,10 @@ fn fit(b: &Batch, coef: &Path, report_dir: &Path, plots: Option<&Path>) -> crate
     for m in &sum.used_unconfirmed {
         notes.push(format!("used, convergence not confirmed: {m}"));
     }
+    notes.push(crate::fit::report::rudder_sign_note(
+        &file,
+        b.config.fit.rudder_turns_bow,
+    ));
     let md = crate::fit::report::markdown(&file, &notes);
     let report = report_dir.join("fit-report.md");
     crate::fit::write_coefficients(&file, coef)?;

@@ -45,6 +45,22 @@ pub struct FitConfig {
     /// hull length).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub prime_length_m: Option<f64>,
+    /// Which way a positive rudder angle turns the bow in the batch's CFD set-up, when the
+    /// batch declares it (`"starboard"`, this crate's convention, or `"port"`): the fit
+    /// checks the rudder sets' yaw moments against it and says so. The simulator follows the
+    /// data either way.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rudder_turns_bow: Option<BowSide>,
+}
+
+/// A side of the vessel, looking forward.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BowSide {
+    /// Right (+y of the body frame).
+    Starboard,
+    /// Left.
+    Port,
 }
 
 /// The manoeuvring fit's quadratic increments over the single-axis cross-flow drag.
@@ -94,6 +110,7 @@ impl Default for FitConfig {
             manoeuvring_quadratic: QuadraticTerms::Report,
             captive_offset: true,
             prime_length_m: None,
+            rudder_turns_bow: None,
         }
     }
 }

@@ -312,3 +312,38 @@ fn borrowed_section(f: &CoefficientFile) -> String {
     }
     s
 }
+
+/// The fit's word on the rudder's sign: which way the rudder sets turn the bow for a
+/// positive angle (the yaw moment of the forward-surge sets against rudder 0), checked
+/// against what `batch.toml` declares (`[fit] rudder_turns_bow`), if it does.
+pub fn rudder_sign_note(f: &CoefficientFile, declared: Option<super::config::BowSide>) -> String {
+    use super::config::BowSide;
+    let sign = f.rudder_sign();
+    let name = |s: BowSide| match s {
+        BowSide::Starboard => "starboard",
+        BowSide::Port => "port",
+    };
+    if !sign.from_data {
+        return match declared {
+            Some(d) => format!("rudder sign: batch.toml declares that a positive rudder turns the bow to {}; the data cannot check it (no rudder set beside rudder 0 ahead), and the simulator assumes starboard", name(d)),
+            None => "rudder sign: not determined by the data (no rudder set beside rudder 0 ahead); the simulator assumes a positive rudder turns the bow to starboard".into(),
+        };
+    }
+    let data = if sign.sign > 0.0 {
+        BowSide::Starboard
+    } else {
+        BowSide::Port
+    };
+    let base = format!(
+        "rudder sign: the rudder sets turn the bow to {} for a positive angle",
+        name(data)
+    );
+    match declared {
+        None => format!("{base} (batch.toml declares nothing; the simulator follows the data)"),
+        Some(d) if d == data => format!("{base}, as batch.toml declares"),
+        Some(d) => format!(
+            "{base}, AGAINST batch.toml, which declares {}: check the CFD set-up's rudder sign (the simulator follows the data)",
+            name(d)
+        ),
+    }
+}
