@@ -167,6 +167,19 @@ const CASES: &[Case] = &[
     case(3, "cli manoeuvres missing coef", &[Sub("s.toml", "coefficients = \"example.json\"", "coefficients = \"none.json\"")], &["manoeuvres", "s.toml", "-o", "man"], &["none.json"]),
     case(3, "cli mass nan", &[], &["equilibrium", "--mass", "nan"], &["finite"]),
     case(3, "cli buoyancy step 0", &[], &["buoyancy", "--hull", "h.toml", "--z-step", "0", "-o", "t.json"], &["step"]),
+    case(3, "robot mass nan", &[Append("s.toml", "\n[robot]\nstructure_mass_kg = nan\n")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "structure_mass_kg"]),
+    case(3, "robot mass negative", &[Append("s.toml", "\n[robot]\nstructure_mass_kg = -14.5\n")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "structure_mass_kg"]),
+    case(3, "robot density huge", &[Append("s.toml", "\n[robot]\ndensity_kg_m3 = 1e300\n")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "density"]),
+    case(3, "thrust event 1e300", &[Append("s.toml", "\n[[event]]\nt_s = 1.0\naction = \"thrust\"\nvalue = 1e300\n")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "thrust within"]),
+    case(3, "initial thrust nan", &[Sub("s.toml", "euler_deg = [0.0, 0.0, 0.0]", "euler_deg = [0.0, 0.0, 0.0]\nthrust_n = nan")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "thrust"]),
+    case(3, "initial velocity huge", &[Sub("s.toml", "euler_deg = [0.0, 0.0, 0.0]", "euler_deg = [0.0, 0.0, 0.0]\nvelocity = [1e9, 0, 0, 0, 0, 0]")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "velocity"]),
+    case(3, "initial battery 2", &[Sub("s.toml", "euler_deg = [0.0, 0.0, 0.0]", "euler_deg = [0.0, 0.0, 0.0]\nbattery = 2.0")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "battery"]),
+    case(3, "moment centre text", &[Sub("b/batch.toml", "centre_m = [0.0, 0.0, 0.0]", "centre_m = [0.0, 0.0, \"a\"]")], &["ingest", "b", "-o", "s.csv"], &["batch.toml", "line"]),
+    case(3, "moment centre nan", &[Sub("b/batch.toml", "centre_m = [0.0, 0.0, 0.0]", "centre_m = [nan, 0.0, 0.0]")], &["ingest", "b", "-o", "s.csv"], &["batch.toml", "centre_m"]),
+    case(3, "origin huge", &[Sub("b/batch.toml", "cfd_origin_m = [0.6, 0.0, 0.0]", "cfd_origin_m = [1e300, 0.0, 0.0]")], &["ingest", "b", "-o", "s.csv"], &["batch.toml", "cfd_origin_m"]),
+    case(4, "max_step tiny dp45", &[Sub("s.toml", "integrator = \"rk4\"", "integrator = \"dp45\"\nmax_step_s = 1e-9")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "max_step_s"]),
+    case(3, "robot rudder limit 1e300", &[Append("s.toml", "\n[robot]\nrudder_limit_deg = 1e300\n")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "rudder_limit_deg"]),
+    case(3, "ballast capacity negative", &[Append("s.toml", "\n[robot]\nballast_capacity_l = -1\n")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "ballast"]),
 ];
 
 /// Every file below `dir` with a hash of its bytes (or its kind, for a special file).

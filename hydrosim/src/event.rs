@@ -4,6 +4,9 @@
 
 use serde::{Deserialize, Serialize};
 
+/// The largest thrust an event may command, N.
+pub const MAX_THRUST_N: f64 = 10_000.0;
+
 /// What an event does, with its value in the code's units (radians, N, m).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Action {
@@ -137,7 +140,14 @@ impl TryFrom<EventRecord> for Event {
             ActionName::Rudder => Action::Rudder {
                 angle_rad: need("degrees")?.to_radians(),
             },
-            ActionName::Thrust => Action::Thrust { thrust_n: r.value },
+            ActionName::Thrust => match r.value {
+                Some(t) if t.abs() > MAX_THRUST_N => {
+                    return Err(format!(
+                        "{at} needs a thrust within +-{MAX_THRUST_N} N (a thruster of a robot this size gives tens of newtons), found {t}"
+                    ))
+                }
+                v => Action::Thrust { thrust_n: v },
+            },
             ActionName::Heading => Action::Heading {
                 heading_rad: need("degrees")?.to_radians(),
             },

@@ -62,6 +62,78 @@ pub struct Robot {
     pub quaternion_gain: f64,
 }
 
+impl Robot {
+    /// Each parameter finite and in its physical domain; the message starts with its key
+    /// (`robot.structure_mass_kg: ...`) so that the scenario names its line.
+    pub fn check(&self) -> Result<(), String> {
+        let positive = [
+            ("structure_mass_kg", self.structure_mass_kg, 1e6),
+            ("gravity_m_s2", self.gravity_m_s2, 100.0),
+            ("battery_speed_m_s", self.battery_speed_m_s, 100.0),
+            ("pump_rate_l_min", self.pump_rate_l_min, 1e6),
+            ("rudder_rate_deg_s", self.rudder_rate_deg_s, 1e4),
+            ("floor_depth_m", self.floor_depth_m, 11_000.0),
+        ];
+        for (key, v, max) in positive {
+            if !(v > 0.0 && v <= max) {
+                return Err(format!(
+                    "robot.{key}: expected a finite value above 0 and at most {max}, found {v}"
+                ));
+            }
+        }
+        for (key, v) in [
+            ("battery_mass_kg", self.battery_mass_kg),
+            ("ballast_capacity_l", self.ballast_capacity_l),
+        ] {
+            if !(v >= 0.0 && v.is_finite()) {
+                return Err(format!(
+                    "robot.{key}: expected a finite value >= 0, found {v}"
+                ));
+            }
+        }
+        if !(500.0..=2000.0).contains(&self.density_kg_m3) {
+            return Err(format!(
+                "robot.density_kg_m3: expected a water density from 500 to 2000 kg/m^3, found {}",
+                self.density_kg_m3
+            ));
+        }
+        if !(self.rudder_limit_deg >= 0.0 && self.rudder_limit_deg <= 90.0) {
+            return Err(format!(
+                "robot.rudder_limit_deg: expected a rudder stop from 0 (no rudder) to 90 degrees, found {}",
+                self.rudder_limit_deg
+            ));
+        }
+        if !self.thrust_n.is_finite() || self.thrust_n.abs() > crate::event::MAX_THRUST_N {
+            return Err(format!(
+                "robot.thrust_n: expected a thrust within +-{} N, found {}",
+                crate::event::MAX_THRUST_N,
+                self.thrust_n
+            ));
+        }
+        let vectors = [
+            ("structure_cog_m", &self.structure_cog_m[..]),
+            ("structure_inertia_kgm2", &self.structure_inertia_kgm2[..]),
+            ("battery_x_range_m", &self.battery_x_range_m[..]),
+            ("battery_yz_m", &self.battery_yz_m[..]),
+            ("ballast_position_m", &self.ballast_position_m[..]),
+            ("thruster_position_m", &self.thruster_position_m[..]),
+            ("floor_contact", &self.floor_contact[..]),
+        ];
+        for (key, v) in vectors {
+            if v.iter().any(|x| !x.is_finite() || x.abs() > 1e6) {
+                return Err(format!("robot.{key}: expected finite values, found {v:?}"));
+            }
+        }
+        if self.structure_inertia_kgm2.iter().any(|&i| i < 0.0) {
+            return Err(format!(
+                "robot.structure_inertia_kgm2: expected principal inertias >= 0, found {:?}",
+                self.structure_inertia_kgm2
+            ));
+        }
+        Ok(())
+    }
+}
+
 impl Default for Robot {
     fn default() -> Self {
         let hull = Hull::default();

@@ -335,6 +335,13 @@ impl Scenario {
             IntegratorChoice::Rk4 => self.duration_s / self.step_s,
             IntegratorChoice::Dp45 => 0.0,
         };
+        let fewest = self.duration_s / self.max_step_s;
+        if self.integrator == IntegratorChoice::Dp45 && (fewest.is_nan() || fewest > MAX_STEPS) {
+            return Err(format!(
+                "max_step_s: duration_s / max_step_s = {fewest:.3e} Dormand-Prince steps at least, beyond the cap of {MAX_STEPS:.0e}: raise max_step_s"
+            )
+            .into());
+        }
         if steps.is_nan() || steps > MAX_STEPS {
             return Err(format!(
                 "duration_s / step_s = {steps:.3e} RK4 steps, beyond the cap of {MAX_STEPS:.0e} (minutes of computing): raise step_s (the report's cases run at 0.005 s) or use integrator = \"dp45\""
@@ -365,6 +372,7 @@ impl Scenario {
         }
         self.check_cost()?;
         self.initial.check()?;
+        self.robot.check().map_err(ScenarioError::new)?;
         for (k, e) in self.events.iter().enumerate() {
             if !(e.t_s >= 0.0 && e.t_s <= self.duration_s) {
                 return Err(format!(

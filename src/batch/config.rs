@@ -326,6 +326,17 @@ impl BatchConfig {
             ));
         }
         self.frame_map(path)?;
+        for (key, v) in [
+            ("frame.cfd_origin_m", Some(self.frame.cfd_origin_m)),
+            ("moments.centre_m", self.moments.centre_m),
+        ] {
+            let Some(v) = v else { continue };
+            if v.iter().any(|x| !(x.is_finite() && x.abs() <= 1000.0)) {
+                return bad(format!(
+                    "{key} must be a point within 1000 m of the CFD origin, in metres, found {v:?}"
+                ));
+            }
+        }
         let c = &self.convergence;
         if !(c.window_fraction > 0.0 && c.window_fraction <= 1.0) {
             return bad(format!(
