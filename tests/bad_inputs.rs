@@ -10,8 +10,8 @@
 //! 8 unclear errors. Classes 2 (names as paths), 7 (partial output) and 9 (signs and edges
 //! in the simulator) have their own tests (`outputs.rs`, `manoeuvring.rs`).
 
-use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use crate::outputs::snapshot;
+use std::path::Path;
 
 /// One edit of the folder before the command runs.
 enum Edit {
@@ -182,76 +182,22 @@ const CASES: &[Case] = &[
     case(3, "ballast capacity negative", &[Append("s.toml", "\n[robot]\nballast_capacity_l = -1\n")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "ballast"]),
 ];
 
-/// Every file below `dir` with a hash of its bytes (or its kind, for a special file).
-fn snapshot(dir: &Path) -> BTreeMap<PathBuf, u64> {
-    use std::hash::{Hash, Hasher};
-    let mut out = BTreeMap::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap().flatten() {
-            let p = e.path();
-            let t = std::fs::symlink_metadata(&p).unwrap().file_type();
-            if t.is_dir() {
-                stack.push(p);
-                continue;
-            }
-            let mut h = std::collections::hash_map::DefaultHasher::new();
-            if t.is_file() {
-                std::fs::read(&p).unwrap().hash(&mut h);
-            } else {
-                "special".hash(&mut h);
-            }
-            out.insert(p.strip_prefix(dir).unwrap().to_path_buf(), h.finish());
-        }
-    }
-    out
-}
-
-/// The folder every case starts from.
+/// The folder every case starts from: the one of `outputs.rs` (the example's rudder 0 surge
+/// runs in `b/`, a scenario and its coefficient file, a hull, an STL mesh, a CAD table), with
+/// a force report and an XY file among the batch's runs.
 fn inputs() -> tempfile::TempDir {
-    let root = crate::root();
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::outputs::inputs();
     let b = dir.path().join("b");
-    let sub = crate::example_subset("0", "x", "[grid]\nallow_partial = true\n");
-    let copy = |from: &Path, to: &Path| {
-        std::fs::create_dir_all(to.parent().unwrap()).unwrap();
-        std::fs::copy(from, to).unwrap();
-    };
-    for rel in snapshot(sub.path()).keys() {
-        copy(&sub.path().join(rel), &b.join(rel));
-    }
-    // A force report and an XY file among the report files.
     let mut cases = std::fs::read_to_string(b.join("cases.csv")).unwrap();
     for (file, row) in [
         ("runs/r-7.5_zneg_0.6.frp", "-7.5,z,-,0.6"),
         ("runs/r-5_zpos_0.3.xy", "-5,z,+,0.3"),
     ] {
-        copy(&root.join("cfd_results/example").join(file), &b.join(file));
+        let from = crate::root().join("cfd_results/example").join(file);
+        std::fs::copy(from, b.join(file)).unwrap();
         cases.push_str(&format!("{file},{row}\n"));
     }
     std::fs::write(b.join("cases.csv"), cases).unwrap();
-    copy(
-        &root.join("coefficients/example.json"),
-        &dir.path().join("example.json"),
-    );
-    let scenario = std::fs::read_to_string(root.join("hydrosim/scenarios/float-level.toml"))
-        .unwrap()
-        .replace("../../coefficients/example.json", "example.json")
-        .replace("duration_s = 300.0", "duration_s = 2.0");
-    crate::write(dir.path(), "s.toml", &scenario);
-    crate::write(
-        dir.path(),
-        "h.toml",
-        "name = \"h\"\n[[piece]]\nkind = \"cylinder\"\nx0 = -0.6\nx1 = 0.6\nr = 0.06875\n",
-    );
-    copy(
-        &root.join("coefficients/hull-report-cylinder.stl"),
-        &dir.path().join("m.stl"),
-    );
-    copy(
-        &root.join("tests/fixtures/cad-closed-form.csv"),
-        &dir.path().join("c.csv"),
-    );
     dir
 }
 

@@ -395,22 +395,7 @@ fn the_fit_checks_a_declared_rudder_sign_against_the_data_and_says_so() {
     // The example's rudder sets (rudder 0 and -10 ahead) turn the bow to starboard for a
     // positive angle (negative rudder: bow to port, as in the report).
     let src = crate::root().join("cfd_results/example");
-    let dir = tempfile::tempdir().unwrap();
-    let mut cases = String::from("file,rudder_deg,axis,direction,speed_mps\n");
-    for line in std::fs::read_to_string(src.join("cases.csv"))
-        .unwrap()
-        .lines()
-        .skip(1)
-    {
-        let f: Vec<&str> = line.split(',').collect();
-        if (f[1] == "0" || f[1] == "-10") && f[2] == "x" {
-            cases.push_str(&format!("{line}\n"));
-            let to = dir.path().join(f[0]);
-            std::fs::create_dir_all(to.parent().unwrap()).unwrap();
-            std::fs::copy(src.join(f[0]), to).unwrap();
-        }
-    }
-    crate::write(dir.path(), "cases.csv", &cases);
+    let dir = crate::example_rows(|r, a| (r == "0" || r == "-10") && a == "x", "");
     let toml = std::fs::read_to_string(src.join("batch.toml")).unwrap();
     for (declared, expected) in [
         (

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// Every file below `dir` with its bytes.
-fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
+pub(crate) fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
     let mut out = BTreeMap::new();
     let mut stack = vec![dir.to_path_buf()];
     while let Some(d) = stack.pop() {
@@ -32,7 +32,7 @@ fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
 
 /// A folder with a batch (`b/`, rudder 0 surge runs of the example), a scenario whose
 /// coefficient file is beside it, a hull, an STL mesh and a CAD table.
-fn inputs() -> tempfile::TempDir {
+pub(crate) fn inputs() -> tempfile::TempDir {
     let dir = tempfile::tempdir().unwrap();
     let sub = crate::example_subset("0", "x", "[grid]\nallow_partial = true\n");
     let copy = |from: &Path, to: &Path| {

@@ -34,6 +34,15 @@ pub fn root() -> PathBuf {
 /// A batch folder holding the example batch's runs at one rudder angle and CFD axis, with
 /// the example's `batch.toml` followed by `extra_toml`.
 pub fn example_subset(rudder: &str, axis: &str, extra_toml: &str) -> tempfile::TempDir {
+    example_rows(
+        |rudder_deg, a| rudder_deg == rudder && a == axis,
+        extra_toml,
+    )
+}
+
+/// A batch folder holding the example batch's runs whose manifest rudder angle and CFD axis
+/// (as written) pass `keep`, with the example's `batch.toml` followed by `extra_toml`.
+pub fn example_rows(keep: impl Fn(&str, &str) -> bool, extra_toml: &str) -> tempfile::TempDir {
     let src = root().join("cfd_results/example");
     let dir = tempfile::tempdir().unwrap();
     std::fs::create_dir_all(dir.path().join("runs")).unwrap();
@@ -44,7 +53,7 @@ pub fn example_subset(rudder: &str, axis: &str, extra_toml: &str) -> tempfile::T
         .skip(1)
     {
         let f: Vec<&str> = line.split(',').collect();
-        if f[1] == rudder && f[2] == axis {
+        if keep(f[1], f[2]) {
             cases.push_str(line);
             cases.push('\n');
             std::fs::copy(src.join(f[0]), dir.path().join(f[0])).unwrap();
