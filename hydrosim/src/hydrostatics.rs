@@ -23,8 +23,8 @@ mod section;
 
 use crate::hull::{Hull, Piece};
 pub use samples::AttitudeSamples;
-use samples::Span;
-use section::{gauss_legendre, segment, Acc, Pose};
+use samples::{Span, Whole};
+use section::{gauss_legendre, segment, slopes_of, Acc, Pose, Profile};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -39,17 +39,14 @@ pub struct Buoyancy {
     pub zb: f64,
 }
 
-/// Add the moments of `piece` over `(a, b)` at `pose`; `wet`, when given, are the span's
-/// wet integrals computed beforehand (a whole station interval).
-fn integrate(
-    piece: &Piece,
-    pose: &Pose,
-    (a, b): (f64, f64),
-    wet: Option<(f64, f64)>,
-    acc: &mut Acc,
-) {
+/// Add the moments of `piece` over `(a, b)` at `pose`; `whole`, when given, is what the
+/// span holds computed beforehand (a whole station interval: its wet integrals and its
+/// radius at the middle, the same numbers the quadrature would compute).
+fn integrate(piece: Profile, pose: &Pose, (a, b): (f64, f64), whole: Option<Whole>, acc: &mut Acc) {
     let mid = 0.5 * (a + b);
-    let state = pose.state(mid, piece.radius(mid));
+    let r_mid = whole.map_or_else(|| piece.radius(mid), |w| w.r_mid);
+    let state = pose.state(mid, r_mid);
+    let wet = whole.map(|w| w.wet);
     let gl = gauss_legendre();
     match state {
         -1 => {}
@@ -99,7 +96,8 @@ fn integrate(
 
 /// x in (x0, x1) where the waterline touches the section's edge: `g(x) = +- r(x) |cos|`;
 /// `spans`, when given, are the piece's curved spans sampled at this attitude.
-fn crossings(piece: &Piece, pose: &Pose, out: &mut Vec<f64>, spans: Option<&[Span]>) {
+fn crossings(prof: Profile, pose: &Pose, out: &mut Vec<f64>, spans: Option<&[Span]>) {
+    let piece = prof.piece;
     let (x0, x1) = piece.span();
     let inside = |x: f64| x > x0 && x < x1;
     if piece.is_affine() {
@@ -119,22 +117,22 @@ fn crossings(piece: &Piece, pose: &Pose, out: &mut Vec<f64>, spans: Option<&[Spa
         }
     } else if let Some(spans) = spans {
         for span in spans {
-            samples::sampled_crossings(piece, pose, span, &inside, out);
+            samples::sampled_crossings(prof, pose, span, &inside, out);
         }
     } else if let Piece::Offsets { x, .. } = piece {
         // Every station interval is one cubic.
         for w in x.windows(2) {
-            curved_crossings(piece, pose, (w[0], w[1]), &inside, out);
+            curved_crossings(prof, pose, (w[0], w[1]), &inside, out);
         }
     } else {
-        curved_crossings(piece, pose, (x0, x1), &inside, out);
+        curved_crossings(prof, pose, (x0, x1), &inside, out);
     }
 }
 
 /// Crossings on a smooth span `(x0, x1)` of a curved piece: sign changes of
 /// `g(x) -+ r(x) |cos|` on 48 samples, refined by bisection.
 fn curved_crossings(
-    piece: &Piece,
+    piece: Profile,
     pose: &Pose,
     (x0, x1): (f64, f64),
     inside: &dyn Fn(f64) -> bool,
@@ -197,7 +195,16 @@ fn submerged_with(hull: &Hull, z0: f64, theta: f64, samples: Option<&AttitudeSam
     };
     let mut acc = Acc::default();
     let mut cuts = Vec::with_capacity(4);
+    let computed: Vec<Vec<f64>>;
+    let slopes: &[Vec<f64>] = match samples {
+        Some(a) => &a.slopes,
+        None => {
+            computed = hull.pieces.iter().map(slopes_of).collect();
+            &computed
+        }
+    };
     for (k, piece) in hull.pieces.iter().enumerate() {
+        let prof = Profile::new(piece, &slopes[k]);
         let (x0, x1) = piece.span();
         cuts.clear();
         cuts.push(x0);
@@ -205,13 +212,13 @@ fn submerged_with(hull: &Hull, z0: f64, theta: f64, samples: Option<&AttitudeSam
             // Every station: between them the radius is one cubic.
             cuts.extend_from_slice(&x[1..x.len() - 1]);
         }
-        crossings(piece, &pose, &mut cuts, samples.map(|a| a.spans(k)));
+        crossings(prof, &pose, &mut cuts, samples.map(|a| a.spans(k)));
         cuts.push(x1);
         cuts.sort_by(f64::total_cmp);
         for w in cuts.windows(2) {
             if w[1] > w[0] {
                 let wet = samples.and_then(|a| a.wet(k, w[0], w[1]));
-                integrate(piece, &pose, (w[0], w[1]), wet, &mut acc);
+                integrate(prof, &pose, (w[0], w[1]), wet, &mut acc);
             }
         }
     }

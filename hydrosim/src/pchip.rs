@@ -44,9 +44,27 @@ pub fn interval(x: &[f64], t: f64) -> usize {
 /// The interpolated value at `t` (clamped to the offsets' span).
 pub fn eval(x: &[f64], y: &[f64], t: f64) -> f64 {
     let k = interval(x, t);
+    hermite(x, y, k, (slope(x, y, k), slope(x, y, k + 1)), t)
+}
+
+/// The slope at every station ([`slope`]), for [`eval_with_slopes`].
+pub fn slopes(x: &[f64], y: &[f64]) -> Vec<f64> {
+    (0..x.len()).map(|k| slope(x, y, k)).collect()
+}
+
+/// [`eval`] with the stations' slopes `d` computed once ([`slopes`]): the same value, bit
+/// for bit, without recomputing two slopes at every call.
+#[inline]
+pub fn eval_with_slopes(x: &[f64], y: &[f64], d: &[f64], t: f64) -> f64 {
+    let k = interval(x, t);
+    hermite(x, y, k, (d[k], d[k + 1]), t)
+}
+
+/// The cubic of interval `k` with end slopes `(d0, d1)` at `t`.
+#[inline]
+fn hermite(x: &[f64], y: &[f64], k: usize, (d0, d1): (f64, f64), t: f64) -> f64 {
     let h = x[k + 1] - x[k];
     let s = ((t - x[k]) / h).clamp(0.0, 1.0);
-    let (d0, d1) = (slope(x, y, k), slope(x, y, k + 1));
     let (s2, s3) = (s * s, s * s * s);
     let h00 = 2.0 * s3 - 3.0 * s2 + 1.0;
     let h10 = s3 - 2.0 * s2 + s;

@@ -6,7 +6,7 @@
 //! the direct scan, when it does not: the results are bit for bit those of
 //! [`super::submerged`].
 
-use super::section::{scan, wet_integrals, Pose, SCAN_N as N};
+use super::section::{scan, slopes_of, wet_integrals, Pose, Profile, SCAN_N as N};
 use crate::hull::{Hull, Piece};
 
 /// One curved span at one attitude: its sample abscissae and radii, and per sign of the
@@ -20,8 +20,18 @@ pub(super) struct Span {
     scale: f64,
 }
 
-/// An offsets piece's stations and each station interval's `(int pi r^2 dx, int x pi r^2 dx)`.
-type StationIntegrals = (Vec<f64>, Vec<(f64, f64)>);
+/// An offsets piece's stations and each station interval's `(int pi r^2 dx, int x pi r^2 dx)`
+/// and radius at its middle.
+type StationIntegrals = (Vec<f64>, Vec<Whole>);
+
+/// What a whole station interval of an offsets piece holds at every depth of an attitude:
+/// its wet integrals `(int pi r^2 dx, int x pi r^2 dx)` and its radius at the middle (where
+/// the quadrature decides whether it is wet, dry or cut), m.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Whole {
+    pub(super) wet: (f64, f64),
+    pub(super) r_mid: f64,
+}
 
 /// The crossing samples of every curved piece of a hull at pitch `theta`.
 pub struct AttitudeSamples {
@@ -37,6 +47,8 @@ pub struct AttitudeSamples {
     /// The buoyancy `[V, x_B, z_B]` of the wholly wet hull at this attitude (as the
     /// quadrature gives it at any depth beyond `bound`: nothing there depends on the depth).
     pub(super) full: Option<[f64; 3]>,
+    /// Per piece, an offsets piece's PCHIP slopes at its stations (empty for the others).
+    pub(super) slopes: Vec<Vec<f64>>,
 }
 
 /// The spans of `piece` that the crossing scan samples (none for an affine piece).
@@ -56,10 +68,13 @@ impl AttitudeSamples {
     pub(super) fn sampled(hull: &Hull, theta: f64) -> Self {
         let ca = theta.cos().abs();
         let s = theta.sin();
+        let slopes: Vec<Vec<f64>> = hull.pieces.iter().map(slopes_of).collect();
         let pieces = hull
             .pieces
             .iter()
-            .map(|piece| {
+            .zip(&slopes)
+            .map(|(piece, d)| {
+                let prof = Profile::new(piece, d);
                 spans_of(piece)
                     .into_iter()
                     .map(|(x0, x1)| {
@@ -71,7 +86,7 @@ impl AttitudeSamples {
                                 x0 + (x1 - x0) * k as f64 / N as f64
                             }
                         });
-                        let r = x.map(|x| piece.radius(x));
+                        let r = x.map(|x| prof.radius(x));
                         let range = [1.0, -1.0].map(|sg: f64| {
                             (0..=N)
                                 .map(|k| x[k] * s - sg * r[k] * ca)
@@ -90,11 +105,18 @@ impl AttitudeSamples {
         let wet = hull
             .pieces
             .iter()
-            .map(|piece| match piece {
+            .zip(&slopes)
+            .map(|(piece, d)| match piece {
                 Piece::Offsets { x, .. } => Some((
                     x.clone(),
                     x.windows(2)
-                        .map(|w| wet_integrals(piece, w[0], w[1]))
+                        .map(|w| {
+                            let prof = Profile::new(piece, d);
+                            Whole {
+                                wet: wet_integrals(prof, w[0], w[1]),
+                                r_mid: prof.radius(0.5 * (w[0] + w[1])),
+                            }
+                        })
                         .collect(),
                 )),
                 _ => None,
@@ -108,11 +130,12 @@ impl AttitudeSamples {
             wet,
             bound,
             full: None,
+            slopes,
         }
     }
 
     /// The wet integrals of piece `k` over `(a, b)` when that is one whole station interval.
-    pub(super) fn wet(&self, k: usize, a: f64, b: f64) -> Option<(f64, f64)> {
+    pub(super) fn wet(&self, k: usize, a: f64, b: f64) -> Option<Whole> {
         let (x, w) = self.wet[k].as_ref()?;
         let i = x.partition_point(|&v| v < a);
         (x.get(i) == Some(&a) && x.get(i + 1) == Some(&b)).then(|| w[i])
@@ -126,7 +149,7 @@ impl AttitudeSamples {
 
 /// The crossings on `span` at `pose`, as `curved_crossings` finds them.
 pub(super) fn sampled_crossings(
-    piece: &Piece,
+    piece: Profile,
     pose: &Pose,
     span: &Span,
     inside: &dyn Fn(f64) -> bool,

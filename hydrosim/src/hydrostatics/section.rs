@@ -8,6 +8,40 @@ use std::sync::OnceLock;
 
 pub(super) const GL_N: usize = 20;
 
+/// A piece's radius with an offsets piece's PCHIP slopes computed once: the same numbers,
+/// bit for bit, as [`Piece::radius`], which computes two slopes at every call.
+#[derive(Clone, Copy)]
+pub(super) struct Profile<'a> {
+    /// The piece.
+    pub(super) piece: &'a Piece,
+    /// Its stations' slopes ([`slopes_of`]; empty for the other kinds).
+    slopes: &'a [f64],
+}
+
+impl<'a> Profile<'a> {
+    pub(super) fn new(piece: &'a Piece, slopes: &'a [f64]) -> Self {
+        Profile { piece, slopes }
+    }
+
+    /// Radius at `x`, m (clamped to the piece), as [`Piece::radius`].
+    pub(super) fn radius(&self, x: f64) -> f64 {
+        match self.piece {
+            Piece::Offsets { x: xs, r, .. } if self.slopes.len() == xs.len() => {
+                crate::pchip::eval_with_slopes(xs, r, self.slopes, x).max(0.0)
+            }
+            p => p.radius(x),
+        }
+    }
+}
+
+/// The stations' PCHIP slopes of an offsets piece (empty for the other kinds).
+pub(super) fn slopes_of(piece: &Piece) -> Vec<f64> {
+    match piece {
+        Piece::Offsets { x, r, .. } => crate::pchip::slopes(x, r),
+        _ => Vec::new(),
+    }
+}
+
 /// The 20-point Gauss-Legendre rule mapped to [0, 1].
 pub(super) fn gauss_legendre() -> &'static [(f64, f64); GL_N] {
     static NODES: OnceLock<[(f64, f64); GL_N]> = OnceLock::new();
@@ -68,7 +102,7 @@ pub(super) fn segment(r: f64, h: f64) -> (f64, f64) {
 
 /// The wet integrals `(int pi r^2 dx, int x pi r^2 dx)` of `piece` over `(a, b)` by the
 /// 20-point rule (exact: a polynomial of degree <= 6 between stations).
-pub(super) fn wet_integrals(piece: &Piece, a: f64, b: f64) -> (f64, f64) {
+pub(super) fn wet_integrals(piece: Profile, a: f64, b: f64) -> (f64, f64) {
     let mut acc = Acc::default();
     for &(t, w) in gauss_legendre().iter() {
         let x = a + (b - a) * t;
