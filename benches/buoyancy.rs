@@ -56,23 +56,8 @@ fn main() {
 /// The report's grid (depth 0 to 6 m at 1 mm, pitch 0 to 90 degrees) for an offsets hull of
 /// 25 stations (the SUBOFF body) and for the report's cylinder, in the same run.
 fn offsets_hull_table() {
-    use hydrosim::hull::Piece;
-    const FT: f64 = 0.3048;
-    let len = 14.291667;
-    let st: Vec<f64> = (0..25).map(|k| len * k as f64 / 24.0).collect();
-    let mid = 0.5 * len * FT;
-    let hull = Hull {
-        name: "suboff-25".into(),
-        pieces: vec![Piece::Offsets {
-            x: st.iter().rev().map(|s| mid - s * FT).collect(),
-            r: st
-                .iter()
-                .rev()
-                .map(|&s| hydrosim::hull::suboff_radius_ft(s) * FT)
-                .collect(),
-            file: None,
-        }],
-    };
+    let st: Vec<f64> = (0..25).map(|k| 14.291667 * k as f64 / 24.0).collect();
+    let hull = hydrosim::suboff::suboff_hull("suboff-25", &st);
     let (z, t) = tables::report_axes();
     let time = |h: &Hull, threads: usize| {
         let t0 = Instant::now();

@@ -99,13 +99,17 @@ pub fn run_with(
     let base_model = inputs.model(b, base)?;
     let _ = write!(md, "{}\n\n", lift_source(&base_model));
     let rudder_sign = base_model.rudder_sign;
+    let from_data = inputs
+        .coefficients
+        .as_ref()
+        .is_some_and(|c| c.rudder_sign().from_data);
     let _ = write!(
         md,
         "Rudder sign: {}\n\n",
-        match (&inputs.coefficients, rudder_sign > 0.0) {
-            (Some(c), true) if c.rudder_sign().from_data => "the coefficient file's rudder sets turn the bow to starboard for a positive angle (this crate's convention).",
-            (Some(c), false) if c.rudder_sign().from_data => "the coefficient file's rudder sets turn the bow to port for a positive angle: the zig-zags reverse on the heading change to that side, and the rudder lift takes the angle in this crate's sign.",
-            _ => "a positive rudder angle turns the bow to starboard (this crate's convention; the coefficient file, if any, has no rudder sets to say otherwise).",
+        match (from_data, rudder_sign > 0.0) {
+            (true, true) => "the coefficient file's rudder sets turn the bow to starboard for a positive angle (this crate's convention).",
+            (true, false) => "the coefficient file's rudder sets turn the bow to port for a positive angle: the zig-zags reverse on the heading change to that side, and the rudder lift takes the angle in this crate's sign.",
+            (false, _) => "a positive rudder angle turns the bow to starboard (this crate's convention; the coefficient file, if any, has no rudder sets to say otherwise).",
         }
     );
     let mut rows = Vec::new();

@@ -195,16 +195,23 @@ fn submerged_with(hull: &Hull, z0: f64, theta: f64, samples: Option<&AttitudeSam
     };
     let mut acc = Acc::default();
     let mut cuts = Vec::with_capacity(4);
+    // Only an offsets piece has slopes: a hull without one allocates nothing here (the
+    // simulator's quadrature restoring calls this at every step).
     let computed: Vec<Vec<f64>>;
     let slopes: &[Vec<f64>] = match samples {
         Some(a) => &a.slopes,
-        None => {
+        None if hull
+            .pieces
+            .iter()
+            .any(|p| matches!(p, Piece::Offsets { .. })) =>
+        {
             computed = hull.pieces.iter().map(slopes_of).collect();
             &computed
         }
+        None => &[],
     };
     for (k, piece) in hull.pieces.iter().enumerate() {
-        let prof = Profile::new(piece, &slopes[k]);
+        let prof = Profile::new(piece, slopes.get(k).map_or(&[], Vec::as_slice));
         let (x0, x1) = piece.span();
         cuts.clear();
         cuts.push(x0);

@@ -50,4 +50,6 @@ pub mod robot;
 pub mod scenario;
 pub mod sim;
 pub mod state;
+pub mod suboff;
 pub mod table;
+pub mod threads;

@@ -143,11 +143,18 @@ impl Initial {
                 format!("{v:?}"),
             );
         }
-        if !self.thrust_n.is_finite() || !self.rudder_deg.is_finite() {
+        if !(self.thrust_n.is_finite() && self.thrust_n.abs() <= crate::event::MAX_THRUST_N) {
             return bad(
                 "thrust_n",
-                "a finite thrust (N) and rudder angle (deg)",
-                format!("{} and {}", self.thrust_n, self.rudder_deg),
+                "a thrust within +-10,000 N",
+                format!("{}", self.thrust_n),
+            );
+        }
+        if !(self.rudder_deg.is_finite() && self.rudder_deg.abs() <= 90.0) {
+            return bad(
+                "rudder_deg",
+                "a rudder angle within +-90 degrees",
+                format!("{}", self.rudder_deg),
             );
         }
         Ok(())

@@ -103,34 +103,12 @@ fn columns(
     computed: &[usize],
     threads: usize,
 ) -> Vec<(usize, Vec<Buoyancy>)> {
-    let threads = threads.clamp(1, computed.len().max(1));
-    let column = |j: usize| -> Vec<Buoyancy> {
+    crate::threads::round_robin(computed, threads, |_, &j| {
         let samples = AttitudeSamples::new(hull, theta_deg.at(j).to_radians());
-        (0..z0.n)
+        let column = (0..z0.n)
             .map(|i| submerged_at(hull, &samples, z0.at(i)))
-            .collect()
-    };
-    if threads == 1 {
-        return computed.iter().map(|&j| (j, column(j))).collect();
-    }
-    std::thread::scope(|scope| {
-        let handles: Vec<_> = (0..threads)
-            .map(|t| {
-                let column = &column;
-                scope.spawn(move || {
-                    computed
-                        .iter()
-                        .skip(t)
-                        .step_by(threads)
-                        .map(|&j| (j, column(j)))
-                        .collect::<Vec<_>>()
-                })
-            })
             .collect();
-        handles
-            .into_iter()
-            .flat_map(|h| h.join().expect("a table thread panicked"))
-            .collect()
+        (j, column)
     })
 }
 

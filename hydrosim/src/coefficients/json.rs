@@ -46,9 +46,7 @@ fn flattened_keys(v: &serde_json::Value) -> Result<(), (String, String)> {
     use serde::de::DeserializeOwned;
     fn one<T: DeserializeOwned>(set: &serde_json::Value, key: &str) -> Result<(), String> {
         match set.get(key) {
-            Some(x) => serde_json::from_value::<T>(x.clone())
-                .map(|_| ())
-                .map_err(|e| e.to_string()),
+            Some(x) => T::deserialize(x).map(|_| ()).map_err(|e| e.to_string()),
             None => Err(format!("missing field `{key}`")),
         }
     }

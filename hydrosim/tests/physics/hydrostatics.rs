@@ -1,7 +1,8 @@
 //! Hydrostatics against closed forms and the report's float.
 
-use hydrosim::hull::{suboff_radius_ft, Hull, Piece};
+use hydrosim::hull::{Hull, Piece};
 use hydrosim::hydrostatics::{equilibrium, submerged, total_volume};
+use hydrosim::suboff::{suboff_hull, suboff_radius_ft};
 use hydrosim::table::{BuoyancyTable, GridAxis};
 use std::f64::consts::PI;
 
@@ -414,13 +415,8 @@ fn the_darpa_suboff_bare_hull_as_offsets_has_its_published_wetted_surface() {
     st.push(len_ft);
     st.sort_by(f64::total_cmp);
     st.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    let hull = suboff_hull("suboff-aff1", &st);
     let mid = 0.5 * len_ft * FT;
-    let x: Vec<f64> = st.iter().rev().map(|s| mid - s * FT).collect();
-    let r: Vec<f64> = st.iter().rev().map(|&s| suboff_radius_ft(s) * FT).collect();
-    let hull = Hull {
-        name: "suboff-aff1".into(),
-        pieces: vec![Piece::Offsets { x, r, file: None }],
-    };
     // Published: L = 4.356 m, D = 0.508 m (Groves et al. 1989), and the wetted surface
     // S = 5.988 m^2 by which the towing-tank resistance is made a coefficient (Liu and
     // Huang, "Summary of DARPA Suboff experimental program data", CRDKNSWC/HD-1298-11,
@@ -470,18 +466,8 @@ fn a_table_of_an_offsets_hull_is_the_direct_quadrature_on_any_thread_count() {
     // crossing samples and its stations' wet integrals gives what `submerged` gives pose by
     // pose to rounding (the wet integrals are summed before they are added), and the same
     // bits on 1 and 3 threads.
-    const FT: f64 = 0.3048;
-    let len = 14.291667;
-    let st: Vec<f64> = (0..25).map(|k| len * k as f64 / 24.0).collect();
-    let mid = 0.5 * len * FT;
-    let hull = Hull {
-        name: "suboff-25".into(),
-        pieces: vec![Piece::Offsets {
-            x: st.iter().rev().map(|s| mid - s * FT).collect(),
-            r: st.iter().rev().map(|&s| suboff_radius_ft(s) * FT).collect(),
-            file: None,
-        }],
-    };
+    let st: Vec<f64> = (0..25).map(|k| 14.291667 * k as f64 / 24.0).collect();
+    let hull = suboff_hull("suboff-25", &st);
     assert!(!hull.is_fore_aft_symmetric());
     let z = hydrosim::table::GridAxis::new(-2.3, 2.3, 0.05);
     let t = hydrosim::table::GridAxis::new(-90.0, 90.0, 7.5);

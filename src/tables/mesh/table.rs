@@ -72,34 +72,12 @@ impl MeshTable {
         let (nt, nh) = (theta_deg.n, heel_deg.n);
         let attitudes: Vec<(usize, usize)> =
             (0..nt).flat_map(|j| (0..nh).map(move |k| (j, k))).collect();
-        let threads = threads.clamp(1, attitudes.len().max(1));
         let floor = sweep::waterplane_floor(mesh);
-        let columns: Vec<Vec<(usize, Vec<MeshBuoyancy>)>> = std::thread::scope(|s| {
-            let handles: Vec<_> = (0..threads)
-                .map(|w| {
-                    let attitudes = &attitudes;
-                    s.spawn(move || {
-                        attitudes
-                            .iter()
-                            .enumerate()
-                            .skip(w)
-                            .step_by(threads)
-                            .map(|(a, &(j, k))| {
-                                let att = Attitude::new(
-                                    theta_deg.at(j).to_radians(),
-                                    heel_deg.at(k).to_radians(),
-                                );
-                                (a, sweep::column_with_floor(mesh, &att, &z0, floor))
-                            })
-                            .collect()
-                    })
-                })
-                .collect();
-            handles
-                .into_iter()
-                .map(|h| h.join().expect("a sweep thread panicked"))
-                .collect()
-        });
+        let columns: Vec<Vec<MeshBuoyancy>> =
+            hydrosim::threads::round_robin(&attitudes, threads, |_, &(j, k)| {
+                let att = Attitude::new(theta_deg.at(j).to_radians(), heel_deg.at(k).to_radians());
+                sweep::column_with_floor(mesh, &att, &z0, floor)
+            });
         let n = z0.n * nt * nh;
         let mut t = MeshTable {
             schema: MESH_TABLE_SCHEMA.into(),
@@ -118,7 +96,7 @@ impl MeshTable {
             yf: vec![0.0; n],
             zf: vec![0.0; n],
         };
-        for (a, col) in columns.into_iter().flatten() {
+        for (a, col) in columns.into_iter().enumerate() {
             let (j, k) = attitudes[a];
             for (i, b) in col.into_iter().enumerate() {
                 let idx = (i * nt + j) * nh + k;
