@@ -148,6 +148,99 @@ fn a_batch_whose_every_fourth_run_is_a_single_print_force_report_uses_them_and_s
     assert_calibrated(&z_own, "every fourth run a single print, own se");
 }
 
+/// What one realistic campaign of the fifty gives: the terms' |error| / own se, whether a
+/// standard error is 0, and the runs excluded by their truth (drifting or not).
+struct Campaign {
+    z: Vec<f64>,
+    zero_se: usize,
+    drifting_excluded: usize,
+    drifting_used: Vec<String>,
+    steady_excluded: usize,
+}
+
+fn campaign(seed: u64) -> Campaign {
+    let (_dir, b, truth) = realistic(&SynthOptions::realistic(seed));
+    let (f, _) = fit::fit_batch(&b).unwrap();
+    let z = agreement(&f, &truth).z_own;
+    let zero_se = f
+        .sets
+        .iter()
+        .flat_map(|s| s.stats.iter())
+        .filter(|st| !st.fixed_zero && !st.constrained)
+        .map(|st| st.std_error.iter().filter(|v| **v == 0.0).count())
+        .sum();
+    let mut c = Campaign {
+        z,
+        zero_se,
+        drifting_excluded: 0,
+        drifting_used: Vec::new(),
+        steady_excluded: 0,
+    };
+    for (s, r) in b.samples.iter().zip(&truth.runs) {
+        assert_eq!(s.case.file, r.file);
+        let excluded = s.status == Status::NotConverged;
+        match (r.history.as_deref() == Some("drifts"), excluded) {
+            (true, true) => c.drifting_excluded += 1,
+            (true, false) => c
+                .drifting_used
+                .push(format!("{} ({})", r.file, s.status.name())),
+            (false, true) => c.steady_excluded += 1,
+            (false, false) => {}
+        }
+    }
+    c
+}
+
+#[test]
+fn fifty_realistic_campaigns_from_one_truth_leave_out_only_drifting_runs_and_stay_calibrated() {
+    // Fifty independent seeds of the realistic campaign (restarts, oscillations that do not
+    // decay within the run, drifting runs, outliers): a failure in one batch of thirty
+    // hides in three. Over all their fitted terms against the truth: within 2 standard
+    // errors at least 93 %, the largest |z| under 5.5, no standard error of 0; only runs
+    // that drift are left out (a force report printed once cannot show its drift).
+    let seeds: Vec<u64> = (1000..1050).collect();
+    let results: Vec<Campaign> = std::thread::scope(|scope| {
+        let handles: Vec<_> = seeds
+            .chunks(25)
+            .map(|chunk| {
+                scope.spawn(move || chunk.iter().map(|&s| campaign(s)).collect::<Vec<_>>())
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().unwrap())
+            .collect()
+    });
+    let z: Vec<f64> = results.iter().flat_map(|c| c.z.iter().copied()).collect();
+    let n = z.len() as f64;
+    let within2 = z.iter().filter(|v| **v <= 2.0).count() as f64 / n;
+    let max = z.iter().copied().fold(0.0, f64::max);
+    let zero_se: usize = results.iter().map(|c| c.zero_se).sum();
+    let drifting_excluded: usize = results.iter().map(|c| c.drifting_excluded).sum();
+    let steady_excluded: Vec<usize> = results.iter().map(|c| c.steady_excluded).collect();
+    eprintln!(
+        "50 campaigns: {} terms, within 2 se {within2:.4}, largest |z| {max:.2}, se of 0: {zero_se}; drifting runs left out {drifting_excluded}, runs that do not drift left out per campaign {steady_excluded:?}",
+        z.len()
+    );
+    assert!(within2 >= 0.93, "within 2 se {within2}");
+    assert!(max < 5.5, "largest |z| {max}");
+    assert_eq!(zero_se, 0);
+    for (seed, c) in seeds.iter().zip(&results) {
+        assert!(
+            c.steady_excluded <= 1,
+            "seed {seed}: {} runs that do not drift left out",
+            c.steady_excluded
+        );
+        for r in &c.drifting_used {
+            assert!(r.ends_with("(unchecked)"), "seed {seed}: drifting {r} used");
+        }
+    }
+    assert!(
+        drifting_excluded >= 95,
+        "{drifting_excluded} of 100 drifting runs left out"
+    );
+}
+
 /// A realistic batch without injected outliers or drifting runs, to place one outlier in.
 fn clean_realistic() -> (tempfile::TempDir, Batch, Truth) {
     let mut opts = SynthOptions::realistic(41);

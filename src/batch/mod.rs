@@ -13,6 +13,7 @@ mod extract;
 pub mod files;
 pub mod frame;
 mod histories;
+mod judge;
 pub mod manifest;
 mod sample;
 pub mod table;
