@@ -100,10 +100,19 @@ pub fn agreement(f: &CoefficientFile, truth: &Truth) -> Agreement {
             };
             // Each point's true scatter: the noise injected into its converged value, and the
             // extraction error its run's uncertainty stands for.
+            // A run's uncertainty counts with its basis' factor in the file's noise model (a
+            // single print's bound is scaled to the scatter the batch shows).
+            let kind = hydrosim::frame::ForceComponent::ALL[i].kind();
+            let u = |p: &hydrosim::coefficients::PointRecord| {
+                f.noise_model
+                    .as_ref()
+                    .map_or(1.0, |m| m.uncertainty_factor(p.basis, kind))
+                    * p.uncertainty[i]
+            };
             let sigma: Vec<f64> = runs
                 .iter()
                 .zip(&kept)
-                .map(|(r, p)| (o.noise_rel * r.tau_model[i].abs() + abs).hypot(p.uncertainty[i]))
+                .map(|(r, p)| (o.noise_rel * r.tau_model[i].abs() + abs).hypot(u(p)))
                 .collect();
             // The weights of the fit: 1 / (sigma^2 + u^2) with the file's noise model at the
             // fitted values and each point's uncertainty (ordinary least squares without one).
@@ -117,7 +126,7 @@ pub fn agreement(f: &CoefficientFile, truth: &Truth) -> Agreement {
                                 s.set.force(p.nu)[i],
                             )
                             .powi(2)
-                            + p.uncertainty[i].powi(2))
+                            + u(p).powi(2))
                     })
                 })
                 .collect();

@@ -13,6 +13,7 @@
 //! Y, K, N change sign).
 
 pub mod added_mass;
+pub mod basis;
 mod check;
 mod json;
 pub mod locate;
@@ -23,6 +24,7 @@ pub mod terms;
 
 use crate::frame::{Direction, ForceComponent, LoadKind, VelocityAxis};
 pub use added_mass::{AddedMass, AddedMassConvergence, AddedMassMethod};
+pub use basis::UncertaintyBasis;
 pub use manoeuvring::Manoeuvring;
 use serde::{Deserialize, Serialize};
 
@@ -134,11 +136,29 @@ pub struct PointRecord {
     pub tau: [f64; 6],
     /// Standard uncertainty of each value from the run's history, N and N m.
     pub uncertainty: [f64; 6],
+    /// How `uncertainty` was obtained (absent: `history`).
+    #[serde(default, skip_serializing_if = "UncertaintyBasis::is_history")]
+    pub basis: UncertaintyBasis,
+}
+
+/// The factor by which the batch's scatter about its fits scales the runs' own uncertainties
+/// of one basis: a point's standard deviation is `sqrt(sigma(tau)^2 + (factor u)^2)`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct UncertaintyScale {
+    /// Which runs' uncertainties.
+    pub basis: UncertaintyBasis,
+    /// Factor on forces' uncertainties, dimensionless.
+    pub force: f64,
+    /// Factor on moments' uncertainties, dimensionless.
+    pub moment: f64,
+    /// Residuals of this basis behind the estimate.
+    pub points: usize,
 }
 
 /// The noise model of the converged CFD values that weighted the fits: the standard
 /// deviation of a converged component is `floor + relative * |tau|`, estimated from the
-/// residuals of all the batch's fits together.
+/// residuals of all the batch's fits together; a point's variance adds its run's own
+/// uncertainty times the factor of its basis.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct NoiseModel {
     /// Floor of the forces' standard deviation, N.
@@ -151,9 +171,25 @@ pub struct NoiseModel {
     pub dof: usize,
     /// How it was estimated, in words.
     pub method: String,
+    /// The factors on the runs' own uncertainties, per basis, estimated with the model
+    /// (absent or empty: 1 for every basis).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub uncertainty_scale: Vec<UncertaintyScale>,
 }
 
 impl NoiseModel {
+    /// The factor on a run's own uncertainty of `basis` for a component of `kind` (1 when
+    /// the model has none for it).
+    pub fn uncertainty_factor(&self, basis: UncertaintyBasis, kind: LoadKind) -> f64 {
+        self.uncertainty_scale
+            .iter()
+            .find(|s| s.basis == basis)
+            .map_or(1.0, |s| match kind {
+                LoadKind::Force => s.force,
+                LoadKind::Moment => s.moment,
+            })
+    }
+
     /// Standard deviation of component `c` (N for forces, N m for moments) at `tau`.
     pub fn sigma(&self, c: ForceComponent, tau: f64) -> f64 {
         let floor = match c.kind() {

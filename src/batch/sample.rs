@@ -5,6 +5,7 @@
 use super::convergence::WindowStats;
 use super::manifest::Case;
 use crate::error::{Error, Result};
+use hydrosim::coefficients::UncertaintyBasis;
 use hydrosim::frame::Vec3;
 use sha2::{Digest, Sha256};
 use std::path::Path;
@@ -110,6 +111,19 @@ pub struct Sample {
     pub status: Status,
     /// Why the status is not `Converged`, and other notes (restarts, truncated rows).
     pub notes: Vec<String>,
+}
+
+impl Sample {
+    /// How the run's uncertainty was obtained: a bound for a force report printed once
+    /// (`unchecked`), the prints' spread for other force reports, batch means of the window
+    /// for a history.
+    pub fn uncertainty_basis(&self) -> UncertaintyBasis {
+        match (self.status, self.format) {
+            (Status::Unchecked, _) => UncertaintyBasis::Bound,
+            (_, RunFormat::ForceReport) => UncertaintyBasis::Prints,
+            _ => UncertaintyBasis::History,
+        }
+    }
 }
 
 /// SHA-256 of bytes, lower-case hex.

@@ -8,7 +8,7 @@ use super::series::{fit_series_weighted, Term};
 use crate::batch::{Batch, Sample, Status};
 use crate::error::{Error, Result};
 use hydrosim::coefficients::{
-    DampingSet, FittedSet, NoiseModel, PointRecord, SetSource, TermStats,
+    DampingSet, FittedSet, NoiseModel, PointRecord, SetSource, TermStats, UncertaintyBasis,
 };
 use hydrosim::frame::{Direction, ForceComponent, VelocityAxis};
 use std::collections::BTreeMap;
@@ -59,6 +59,8 @@ pub struct SetPoint {
     pub uncertainty: [f64; 6],
     /// Print precision of each value as a standard uncertainty, N and N m.
     pub precision: [f64; 6],
+    /// How `uncertainty` was obtained.
+    pub basis: UncertaintyBasis,
 }
 
 /// The points of a batch grouped by set, each set sorted by |nu|.
@@ -132,6 +134,7 @@ pub fn group(batch: &Batch, summary: &mut FitSummary) -> Result<Groups> {
             tau: s.tau,
             uncertainty: s.uncertainty,
             precision: s.precision,
+            basis: s.uncertainty_basis(),
         });
     }
     for pts in groups.values_mut() {
@@ -181,11 +184,20 @@ fn fit_set(
     for c in ForceComponent::ALL {
         let i = c.index();
         let y: Vec<f64> = pts.iter().map(|p| p.tau[i]).collect();
-        let u: Vec<f64> = pts.iter().map(|p| p.uncertainty[i]).collect();
+        // Each run's own uncertainty times its basis' factor in the model.
+        let u: Vec<f64> = pts
+            .iter()
+            .map(|p| {
+                let f = weighting.map_or(1.0, |(m, _, _)| m.uncertainty_factor(p.basis, c.kind()));
+                f * p.uncertainty[i]
+            })
+            .collect();
+        let basis: Vec<UncertaintyBasis> = pts.iter().map(|p| p.basis).collect();
         let sigma = |t: f64| weighting.map_or(1.0, |(m, floor, _)| m.sigma(c, t).max(floor[i]));
         let known = weighting.map(|(m, _, family)| KnownNoise {
             sigma: &sigma,
             uncertainty: &u,
+            basis: &basis,
             dof: m.dof,
             family,
         });
@@ -215,6 +227,7 @@ fn fit_set(
                 nu: p.nu,
                 tau: p.tau,
                 uncertainty: p.uncertainty,
+                basis: p.basis,
             })
             .collect(),
     }

@@ -186,6 +186,10 @@ pub fn fit_series_weighted(
         .iter()
         .map(|&i| (y[i], noise.map_or(0.0, |m| m.uncertainty_of(i))))
         .unzip();
+    let basis: Vec<_> = active
+        .iter()
+        .map(|&i| noise.map_or(Default::default(), |m| m.basis_of(i)))
+        .collect();
     let unconstrained = noise
         .and_then(|m| series.irls(&active, m))
         .or_else(|| series.ols(&active))
@@ -212,6 +216,7 @@ pub fn fit_series_weighted(
             resid: fit.resid[k],
             leverage: fit.leverage(k),
             run_variance: au[k] * au[k],
+            basis: basis[k],
         })
         .collect();
     let (beta, _) = fit.expand(&free);

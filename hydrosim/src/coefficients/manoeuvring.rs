@@ -190,6 +190,12 @@ pub struct ManoeuvringPoint {
     pub tau: [f64; 6],
     /// Standard uncertainty of each value from the run's history, N and N m.
     pub uncertainty: [f64; 6],
+    /// How `uncertainty` was obtained (absent: `history`).
+    #[serde(
+        default,
+        skip_serializing_if = "super::basis::UncertaintyBasis::is_history"
+    )]
+    pub basis: super::basis::UncertaintyBasis,
     /// What the single-axis sets and rotational terms predict at `nu`; the derivatives fit
     /// `tau - single_axis`.
     pub single_axis: [f64; 6],

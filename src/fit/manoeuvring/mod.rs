@@ -47,7 +47,7 @@ use prediction::Gradient;
 use series::{Context, Point, Series, Tested};
 
 /// How the section's derivatives were fitted, for the file.
-const METHOD: &str = "generalised least squares of (tau - single-axis prediction) on the plane's terms, pooled over the rudder angles; point covariance: noise model sigma(tau)^2 + the run's own u^2 + the single-axis sets' covariance propagated to the prediction; leave-one-out outliers (Bonferroni over the combined points); optional v|v|, r|r| (w|w|, q|q|) terms tested by likelihood ratio and fitted as [fit] manoeuvring_quadratic says";
+const METHOD: &str = "generalised least squares of (tau - single-axis prediction) on the plane's terms, pooled over the rudder angles; point covariance: noise model sigma(tau)^2 + the run's own (f u)^2 (f the noise model's factor on its uncertainty's basis) + the single-axis sets' covariance propagated to the prediction; leave-one-out outliers (Bonferroni over the combined points); optional v|v|, r|r| (w|w|, q|q|) terms tested by likelihood ratio and fitted as [fit] manoeuvring_quadratic says";
 
 /// Fit component `c` of `plane` over `points`; `None` when the runs identify none of its
 /// terms.
@@ -212,6 +212,7 @@ fn points_of(batch: &Batch, file: &CoefficientFile, excluded: &mut Vec<String>) 
                 nu,
                 tau: s.tau,
                 uncertainty: s.uncertainty,
+                basis: s.uncertainty_basis(),
                 single_axis,
                 plane,
             },

@@ -92,8 +92,9 @@ impl Series<'_> {
                 .zip(at)
                 .map(|(&k, &a)| {
                     let r = &self.points[k].record;
+                    let f = noise.uncertainty_factor(r.basis, self.component.kind());
                     noise.sigma(self.component, r.single_axis[i] + a).powi(2)
-                        + r.uncertainty[i].powi(2)
+                        + (f * r.uncertainty[i]).powi(2)
                 })
                 .collect();
             self.covariance(subset, &d, true)
@@ -151,8 +152,9 @@ impl loo::Series for Tested<'_> {
     fn own_variance(&self, k: usize, total: f64) -> f64 {
         let i = self.series.i();
         self.ctx.noise.map_or(0.0, |m| {
-            m.sigma(self.series.component, total).powi(2)
-                + self.series.points[k].record.uncertainty[i].powi(2)
+            let r = &self.series.points[k].record;
+            let f = m.uncertainty_factor(r.basis, self.series.component.kind());
+            m.sigma(self.series.component, total).powi(2) + (f * r.uncertainty[i]).powi(2)
         })
     }
 }
