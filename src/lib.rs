@@ -15,6 +15,7 @@
 pub mod batch;
 pub mod cli;
 pub mod error;
+pub mod export;
 pub mod fit;
 pub mod fluent;
 pub mod io;

@@ -31,6 +31,7 @@ impl Inputs {
 /// Read and check a coefficient file, its problems as errors that name the file once, with
 /// the line and key path where known.
 pub fn read_coefficients(p: &Path) -> Result<CoefficientFile> {
+    crate::io::note_input(p);
     CoefficientFile::read(p).map_err(|e| match e {
         hydrosim::coefficients::CoefficientError::Read { line, msg, .. } => {
             Error::format(p, line, msg)

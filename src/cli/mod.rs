@@ -3,6 +3,7 @@
 //! [`tools`]: added mass, simulate, manoeuvres, synth), and a short dispatch; `run` reuses
 //! the others. [`Layout`] knows where outputs go. `main.rs` only parses and calls [`run`].
 
+mod export;
 mod hydrostatics;
 mod layout;
 mod mesh_check;
@@ -10,6 +11,7 @@ mod pipeline;
 mod tools;
 mod values;
 
+pub use export::{ExportArgs, TargetArg};
 pub use hydrostatics::{BuoyancyArgs, CrosscheckArgs, EquilibriumArgs};
 pub use layout::Layout;
 pub use mesh_check::MeshCheckArgs;
@@ -67,6 +69,10 @@ pub enum Command {
     Manoeuvres(ManoeuvresArgs),
     /// Write a synthetic batch in real Fluent formats from the documented ground truth.
     Synth(SynthArgs),
+    /// A coefficient file in another simulator's format (gz-sim's Hydrodynamics system in
+    /// a model SDF, UUV Simulator's fossen model in a URDF), at one rudder angle, with every
+    /// approximation printed and written into the file.
+    Export(ExportArgs),
 }
 
 impl Command {
@@ -84,6 +90,7 @@ impl Command {
             Command::Simulate(a) => a.run(),
             Command::Manoeuvres(a) => a.run(),
             Command::Synth(a) => a.run(),
+            Command::Export(a) => a.run(),
         }
     }
 }
