@@ -21,7 +21,7 @@ fn reduce(rudder: f64) -> (CoefficientFile, Fossen) {
     let f = export::reduce(
         &file,
         rudder,
-        Body::of(&hydrosim::robot::Robot::default()),
+        Body::of(&hydrosim::robot::Robot::default(), 0.0),
         Path::new("example.json"),
     )
     .unwrap();
@@ -96,7 +96,7 @@ fn allowance(file: &CoefficientFile, rudder: f64, axis: VelocityAxis, i: usize, 
 fn the_gz_export_reads_back_exactly_and_gz_sims_law_gives_hydrosims_forces() {
     for rudder in [0.0, -7.5, -3.0] {
         let (file, f) = reduce(rudder);
-        let out = export::export(Target::Gz, &f, "example.json");
+        let out = export::export(Target::Gz, &f, "example.json", [-0.66, 0.0, 0.0]);
         let tags = gz_tags(&out.text);
         // Every tag is a term of the reduction, exactly.
         for (name, v) in &tags {
@@ -201,7 +201,7 @@ fn uuv_matrices(urdf: &str) -> [[[f64; 6]; 6]; 4] {
 fn the_uuv_export_reads_back_exactly_and_the_plugins_law_gives_hydrosims_diagonal_forces() {
     for rudder in [0.0, -10.0] {
         let (file, f) = reduce(rudder);
-        let out = export::export(Target::Uuv, &f, "example.json");
+        let out = export::export(Target::Uuv, &f, "example.json", [-0.66, 0.0, 0.0]);
         let [am, lin, fwd, quad] = uuv_matrices(&out.text);
         let (l, fw, q) = hydrofit::export::uuv::matrices(&f);
         assert_eq!(am, file.added_mass.matrix);
@@ -353,4 +353,129 @@ fn sdformat_loads_the_gz_export_and_reads_every_damping_tag_where_it_is_installe
         .filter(|(k, _)| tags.contains_key(k))
         .collect();
     assert_eq!(read, tags);
+}
+
+/// The module-level constants of a PVS export: `NAME = number`, `NAME = [..]` or a matrix
+/// whose rows follow on their own lines until `]`.
+fn pvs_constants(py: &str) -> BTreeMap<String, Vec<f64>> {
+    let mut out = BTreeMap::new();
+    let mut lines = py.lines();
+    while let Some(line) = lines.next() {
+        let Some((name, value)) = line.split_once(" = ") else {
+            continue;
+        };
+        if !name.chars().all(|c| c.is_ascii_uppercase() || c == '_') || name.is_empty() {
+            continue;
+        }
+        let mut text = value.to_string();
+        if value == "[" {
+            for l in lines.by_ref() {
+                text.push_str(l);
+                if l == "]" {
+                    break;
+                }
+            }
+        }
+        let nums: Vec<f64> = text
+            .split(|c: char| c == '[' || c == ']' || c == ',' || c.is_whitespace())
+            .filter(|s| !s.is_empty())
+            .map(|s| s.parse().unwrap())
+            .collect();
+        out.insert(name.to_string(), nums);
+    }
+    out
+}
+
+#[test]
+fn the_pvs_export_reads_back_exactly() {
+    let (_file, f) = reduce(-5.0);
+    let out = export::export(Target::Pvs, &f, "example.json", [-0.66, 0.0, 0.0]);
+    let c = pvs_constants(&out.text);
+    let flat = |m: &[[f64; 6]; 6]| m.iter().flatten().copied().collect::<Vec<f64>>();
+    assert_eq!(c["RUDDER_DEG"], vec![-5.0]);
+    assert_eq!(c["MASS"], vec![f.body.mass_kg]);
+    assert_eq!(c["VOLUME"], vec![f.body.volume_m3]);
+    assert_eq!(c["R_G"], f.body.cog_m.to_vec());
+    assert_eq!(c["R_THRUSTER"], vec![-0.66, 0.0, 0.0]);
+    assert_eq!(c["M_A"], flat(&f.added_mass));
+    assert_eq!(c["M_RB"], flat(&f.body.rigid_body_mass()));
+    assert_eq!(c["LINEAR"], flat(&f.linear));
+    assert_eq!(c["QUADRATIC_ABS"], flat(&f.quadratic_abs));
+    assert_eq!(c["QUADRATIC_SIGN"], flat(&f.quadratic_sign));
+    assert_eq!(c["FORWARD_SPEED"], flat(&f.forward_speed));
+    assert_eq!(c["DRIFT_SQUARED"], flat(&f.drift_squared));
+    assert!(out.text.contains("class HydrofitRobot"));
+}
+
+/// A realistic campaign with combined-motion runs, fitted: a file with manoeuvring
+/// derivatives in both planes.
+fn manoeuvring_file(dir: &Path) -> std::path::PathBuf {
+    let mut opts = hydrofit::synth::SynthOptions::realistic(13);
+    opts.manoeuvring = true;
+    hydrofit::synth::write_batch(&dir.join("batch"), &opts).unwrap();
+    let b = hydrofit::batch::load(&dir.join("batch")).unwrap();
+    let (f, _) = hydrofit::fit::fit_batch(&b).unwrap();
+    let p = dir.join("m.json");
+    std::fs::write(&p, serde_json::to_string_pretty(&f).unwrap()).unwrap();
+    p
+}
+
+#[test]
+fn with_manoeuvring_derivatives_the_exported_law_gives_hydrosims_forces() {
+    // hydrosim takes the Munk part out of its C_A where the file's derivatives hold it; a
+    // target applies all of C_A(nu) nu, so the export puts that part back into the
+    // derivatives once. The export's law plus the full -C_A(nu) nu must be hydrosim's
+    // force at combined motions (drift, angle of attack, yaw and pitch rates) to within the
+    // linear terms' mean (the first version of the export counted the Munk moment twice).
+    let dir = tempfile::tempdir().unwrap();
+    let coeffs = manoeuvring_file(dir.path());
+    let scenario = dir.path().join("s.toml");
+    std::fs::write(
+        &scenario,
+        format!(
+            "name = \"s\"\ndescription = \"x\"\nduration_s = 1.0\noutput_rate_hz = 10.0\ndamping = \"cfd\"\ncoefficients = \"{}\"\nrestoring = \"none\"\nintegrator = \"rk4\"\nstep_s = 0.005\n\n[lift]\nbody_lift = \"off\"\nrudder_effective_angle = false\n\n[initial]\nposition_m = [0.0, 0.0, 5.0]\n",
+            coeffs.display()
+        ),
+    )
+    .unwrap();
+    let (_s, model) = hydrofit::simulate::load(&scenario).unwrap();
+    let file = hydrofit::simulate::read_coefficients(&coeffs).unwrap();
+    assert!(file.manoeuvring.is_some());
+    let f = export::reduce(
+        &file,
+        0.0,
+        Body::of(&hydrosim::robot::Robot::default(), 0.0),
+        &coeffs,
+    )
+    .unwrap();
+    let tags = gz_tags(&export::export(Target::Gz, &f, "m.json", [-0.66, 0.0, 0.0]).text);
+    let mut y = hydrosim::state::State::default();
+    for nu in [
+        [1.0, 0.1, 0.0, 0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0, 0.0, 0.0, 0.2],
+        [1.0, 0.0, 0.1, 0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0, 0.0, 0.2, 0.0],
+        [0.8, -0.06, 0.0, 0.0, 0.0, 0.15],
+    ] {
+        y.velocity = nu;
+        let forces = model.forces(&y, &Default::default()).unwrap();
+        let ca_sim = model.added_mass_coriolis(&nu);
+        let ca_full = hydrosim::dynamics::coriolis_force(&file.added_mass.matrix, &nu);
+        let flu: [f64; 6] = std::array::from_fn(|k| T[k] * nu[k]);
+        let g = gz_force(&tags, flu);
+        for i in 0..6 {
+            let want = forces.damping[i] - ca_sim[i];
+            let got = T[i] * g[i] - ca_full[i];
+            // The linear terms' mean, over the axes that move.
+            let tol: f64 = VelocityAxis::ALL
+                .iter()
+                .map(|a| allowance(&file, 0.0, *a, i, nu[a.index()]))
+                .sum::<f64>()
+                + 1e-9 * want.abs();
+            assert!(
+                (got - want).abs() <= tol,
+                "nu {nu:?}, component {i}: export {got}, hydrosim {want} (tolerance {tol})"
+            );
+        }
+    }
 }

@@ -10,6 +10,8 @@ pub enum TargetArg {
     Gz,
     /// UUV Simulator's `fossen` hydrodynamic model, in a URDF.
     Uuv,
+    /// PythonVehicleSimulator: a vehicle class (Python module) its main loop flies.
+    Pvs,
 }
 
 impl From<TargetArg> for Target {
@@ -17,6 +19,7 @@ impl From<TargetArg> for Target {
         match t {
             TargetArg::Gz => Target::Gz,
             TargetArg::Uuv => Target::Uuv,
+            TargetArg::Pvs => Target::Pvs,
         }
     }
 }
@@ -31,12 +34,15 @@ pub struct ExportArgs {
     pub coefficients: PathBuf,
     /// Rudder angle whose damping sets are exported, degrees (interpolated between the
     /// fitted angles).
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true, value_parser = super::values::finite)]
     pub rudder: f64,
     /// A scenario whose [robot] gives the rigid body and hull (default: the report's robot).
     #[arg(long)]
     pub scenario: Option<PathBuf>,
-    /// Output file (SDF for gz, URDF for uuv).
+    /// Ballast water in the tank, litres (within the robot's capacity): part of the mass.
+    #[arg(long, default_value_t = 0.0, value_parser = super::values::non_negative)]
+    pub ballast_l: f64,
+    /// Output file (SDF for gz, URDF for uuv, a Python module for pvs).
     #[arg(short, long)]
     pub output: PathBuf,
 }
@@ -49,9 +55,27 @@ impl ExportArgs {
             Some(p) => crate::simulate::load(p)?.0.robot,
             None => hydrosim::robot::Robot::default(),
         };
-        let fossen = export::reduce(&file, self.rudder, Body::of(&robot), &self.coefficients)?;
+        if self.ballast_l > robot.ballast_capacity_l {
+            return Err(crate::error::Error::invalid(
+                self.scenario
+                    .as_deref()
+                    .unwrap_or(std::path::Path::new("--ballast-l")),
+                None,
+                format!(
+                    "--ballast-l {} is more than the tank's {} litres",
+                    self.ballast_l, robot.ballast_capacity_l
+                ),
+            ));
+        }
+        let body = Body::of(&robot, self.ballast_l);
+        let fossen = export::reduce(&file, self.rudder, body, &self.coefficients)?;
         let target = Target::from(self.to);
-        let out = export::export(target, &fossen, &self.coefficients.display().to_string());
+        let out = export::export(
+            target,
+            &fossen,
+            &self.coefficients.display().to_string(),
+            robot.thruster_position_m,
+        );
         crate::io::write_atomic(&self.output, out.text.as_bytes())?;
         eprintln!(
             "export to {} at rudder {} deg; approximations (also in the file):",

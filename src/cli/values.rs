@@ -22,6 +22,14 @@ pub fn positive(s: &str) -> Result<f64, String> {
     }
 }
 
+/// A finite number of at least 0 (a volume of water in litres).
+pub fn non_negative(s: &str) -> Result<f64, String> {
+    match finite(s)? {
+        v if v >= 0.0 => Ok(v),
+        v => Err(format!("expected a finite number of at least 0, found {v}")),
+    }
+}
+
 /// A water density, 500 to 2000 kg/m^3 (fresh water 1000, sea water 1025).
 pub fn density(s: &str) -> Result<f64, String> {
     match finite(s)? {

@@ -20,6 +20,7 @@
 
 pub mod gz;
 mod model;
+pub mod pvs;
 pub mod uuv;
 mod xml;
 
@@ -41,6 +42,8 @@ pub enum Target {
     /// UUV Simulator's underwater-object plugin, `hydrodynamic_model type="fossen"`, in a
     /// URDF.
     Uuv,
+    /// PythonVehicleSimulator: a vehicle class (Python module) its main loop flies.
+    Pvs,
 }
 
 impl Target {
@@ -49,6 +52,7 @@ impl Target {
         match self {
             Target::Gz => "gz",
             Target::Uuv => "uuv",
+            Target::Pvs => "pvs",
         }
     }
 }
@@ -167,7 +171,7 @@ fn manoeuvring(m: &Manoeuvring, f: &mut Fossen, path: &Path) -> Result<()> {
             ));
         }
     }
-    // The bilinear u nu_j part of -C_A(nu) nu that the targets compute from M_A.
+    // The bilinear u nu_j part of C_A(nu) nu, which the targets subtract with the rest.
     let coupling = |j: usize, plane: Plane| -> [f64; 6] {
         let mut both = [0.0; 6];
         both[0] = 1.0;
@@ -193,6 +197,8 @@ fn manoeuvring(m: &Manoeuvring, f: &mut Fossen, path: &Path) -> Result<()> {
         if m.plane(plane).is_none() {
             continue;
         }
+        // The fitted derivative holds -c (steady CFD sees the Munk moment); the target adds
+        // -C_A(nu) nu, which holds -c again: the export adds c back once.
         let c = if includes {
             coupling(j, plane)
         } else {
@@ -201,7 +207,7 @@ fn manoeuvring(m: &Manoeuvring, f: &mut Fossen, path: &Path) -> Result<()> {
         for comp in ForceComponent::ALL {
             let i = comp.index();
             if let Some((v, _)) = m.derivative(comp, term) {
-                f.forward_speed[i][j] += v - c[i];
+                f.forward_speed[i][j] += v + c[i];
             }
         }
     }
@@ -235,10 +241,12 @@ fn manoeuvring(m: &Manoeuvring, f: &mut Fossen, path: &Path) -> Result<()> {
     Ok(())
 }
 
-/// Write `fossen` for `target`; `source` names the coefficient file in the header.
-pub fn export(target: Target, fossen: &Fossen, source: &str) -> Export {
+/// Write `fossen` for `target`; `source` names the coefficient file in the header;
+/// `thruster_m` is the thruster's position (body axes, m) for the targets that fly it.
+pub fn export(target: Target, fossen: &Fossen, source: &str, thruster_m: [f64; 3]) -> Export {
     match target {
         Target::Gz => gz::write(fossen, source),
         Target::Uuv => uuv::write(fossen, source),
+        Target::Pvs => pvs::write(fossen, source, thruster_m),
     }
 }

@@ -55,13 +55,16 @@ pub struct Body {
     pub length_m: f64,
     /// Largest hull diameter, m.
     pub diameter_m: f64,
+    /// Gravity, m/s^2.
+    pub gravity_m_s2: f64,
 }
 
 impl Body {
-    /// The robot's rigid body with the ballast tank empty and the battery retracted, and
-    /// its hull wholly submerged.
-    pub fn of(robot: &Robot) -> Self {
-        let mp = robot.mass_properties(0.0, robot.battery_x_range_m[0]);
+    /// The robot's rigid body with `ballast_l` litres of water in the tank and the battery
+    /// retracted, and its hull wholly submerged.
+    pub fn of(robot: &Robot, ballast_l: f64) -> Self {
+        let water_kg = ballast_l * 1e-3 * robot.density_kg_m3;
+        let mp = robot.mass_properties(water_kg, robot.battery_x_range_m[0]);
         let (aft, fore) = robot.hull.extent();
         let b = hydrosim::hydrostatics::submerged(&robot.hull, 1e3, 0.0);
         Body {
@@ -72,6 +75,7 @@ impl Body {
             cob_m: [b.xb, 0.0, b.zb],
             length_m: fore - aft,
             diameter_m: 2.0 * robot.hull.max_radius(),
+            gravity_m_s2: robot.gravity_m_s2,
         }
     }
 
@@ -133,6 +137,7 @@ mod tests {
             cob_m: [0.0; 3],
             length_m: 0.27,
             diameter_m: 0.27,
+            gravity_m_s2: 9.81,
         };
         let mut m_a = [[0.0; 6]; 6];
         for k in 0..3 {
