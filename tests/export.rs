@@ -12,6 +12,11 @@ use std::collections::BTreeMap;
 use std::path::Path;
 use std::process::Command;
 
+const OPTIONS: export::Options = export::Options {
+    thruster_m: [-0.66, 0.0, 0.0],
+    speed_mps: 1.0,
+};
+
 fn example() -> CoefficientFile {
     hydrofit::simulate::read_coefficients(&root().join("coefficients/example.json")).unwrap()
 }
@@ -96,7 +101,7 @@ fn allowance(file: &CoefficientFile, rudder: f64, axis: VelocityAxis, i: usize, 
 fn the_gz_export_reads_back_exactly_and_gz_sims_law_gives_hydrosims_forces() {
     for rudder in [0.0, -7.5, -3.0] {
         let (file, f) = reduce(rudder);
-        let out = export::export(Target::Gz, &f, "example.json", [-0.66, 0.0, 0.0]);
+        let out = export::export(Target::Gz, &f, "example.json", OPTIONS);
         let tags = gz_tags(&out.text);
         // Every tag is a term of the reduction, exactly.
         for (name, v) in &tags {
@@ -201,7 +206,7 @@ fn uuv_matrices(urdf: &str) -> [[[f64; 6]; 6]; 4] {
 fn the_uuv_export_reads_back_exactly_and_the_plugins_law_gives_hydrosims_diagonal_forces() {
     for rudder in [0.0, -10.0] {
         let (file, f) = reduce(rudder);
-        let out = export::export(Target::Uuv, &f, "example.json", [-0.66, 0.0, 0.0]);
+        let out = export::export(Target::Uuv, &f, "example.json", OPTIONS);
         let [am, lin, fwd, quad] = uuv_matrices(&out.text);
         let (l, fw, q) = hydrofit::export::uuv::matrices(&f);
         assert_eq!(am, file.added_mass.matrix);
@@ -389,7 +394,7 @@ fn pvs_constants(py: &str) -> BTreeMap<String, Vec<f64>> {
 #[test]
 fn the_pvs_export_reads_back_exactly() {
     let (_file, f) = reduce(-5.0);
-    let out = export::export(Target::Pvs, &f, "example.json", [-0.66, 0.0, 0.0]);
+    let out = export::export(Target::Pvs, &f, "example.json", OPTIONS);
     let c = pvs_constants(&out.text);
     let flat = |m: &[[f64; 6]; 6]| m.iter().flatten().copied().collect::<Vec<f64>>();
     assert_eq!(c["RUDDER_DEG"], vec![-5.0]);
@@ -448,7 +453,7 @@ fn with_manoeuvring_derivatives_the_exported_law_gives_hydrosims_forces() {
         &coeffs,
     )
     .unwrap();
-    let tags = gz_tags(&export::export(Target::Gz, &f, "m.json", [-0.66, 0.0, 0.0]).text);
+    let tags = gz_tags(&export::export(Target::Gz, &f, "m.json", OPTIONS).text);
     let mut y = hydrosim::state::State::default();
     for nu in [
         [1.0, 0.1, 0.0, 0.0, 0.0, 0.0],
@@ -477,5 +482,70 @@ fn with_manoeuvring_derivatives_the_exported_law_gives_hydrosims_forces() {
                 "nu {nu:?}, component {i}: export {got}, hydrosim {want} (tolerance {tol})"
             );
         }
+    }
+}
+
+#[test]
+fn stonefishs_face_sums_over_the_hull_mesh_are_the_cylinders_closed_forms() {
+    // The sums Stonefish forms per face, at unit speed, over the report's cylinder: ahead, the
+    // end cap's area (quadratic) and the lateral area (skin); in sway, the projected area
+    // L d (quadratic) and half the lateral area plus both caps (skin).
+    let hull = hydrosim::hull::Hull::default();
+    let mesh = hydrofit::tables::stl::mesh_hull(&hull, 96, 64);
+    let (r, l) = (0.06875, 1.2);
+    let pi = std::f64::consts::PI;
+    let (sq_x, sf_x) = hydrofit::export::stonefish::face_sums(&mesh, 0);
+    let (sq_y, sf_y) = hydrofit::export::stonefish::face_sums(&mesh, 1);
+    let close = |got: f64, want: f64| (got - want).abs() < 1e-3 * want;
+    assert!(close(sq_x, pi * r * r), "{sq_x}");
+    assert!(close(sf_x, 2.0 * pi * r * l), "{sf_x}");
+    assert!(close(sq_y, l * 2.0 * r), "{sq_y}");
+    assert!(close(sf_y, pi * r * l + 2.0 * pi * r * r), "{sf_y}");
+}
+
+#[test]
+fn the_stonefish_export_reads_back_and_stonefishs_law_gives_the_fitted_drag_at_the_speed() {
+    let (file, f) = reduce(0.0);
+    for speed in [0.6, 1.5] {
+        let options = export::Options {
+            speed_mps: speed,
+            ..OPTIONS
+        };
+        let out = export::export(Target::Stonefish, &f, "example.json", options);
+        let doc = roxmltree::Document::parse(&out.text).unwrap();
+        let h = doc
+            .descendants()
+            .find(|n| n.has_tag_name("hydrodynamics"))
+            .unwrap();
+        let cf = numbers(h.attribute("viscous_drag").unwrap());
+        let cd = numbers(h.attribute("quadratic_drag").unwrap());
+        let (want_cd, want_cf, _) = hydrofit::export::stonefish::coefficients(&f, speed);
+        assert_eq!((cd.as_slice(), cf.as_slice()), (&want_cd[..], &want_cf[..]));
+        // Stonefish's force on a translation along each axis at `speed`, against the fitted
+        // law's mean of the two directions there; at twice the speed its quadratic part is
+        // twice the fitted one's share (cubic), as the note says.
+        let mesh = hydrofit::tables::stl::mesh_hull(&hydrosim::hull::Hull::default(), 96, 64);
+        for (j, axis) in [VelocityAxis::U, VelocityAxis::V, VelocityAxis::W]
+            .iter()
+            .enumerate()
+        {
+            let (sq, sf) = hydrofit::export::stonefish::face_sums(&mesh, j);
+            let rho = file.density_kg_m3;
+            let stonefish = |u: f64| 0.5 * rho * cd[j] * sq * u.powi(3) + rho * cf[j] * sf * u;
+            let p = file.set_at(0.0, *axis, Direction::Positive).unwrap();
+            let n = file.set_at(0.0, *axis, Direction::Negative).unwrap();
+            let fitted = |u: f64| {
+                -(0.5 * (p.linear[j] + n.linear[j]) * u
+                    + 0.5 * (p.quadratic[j] + n.quadratic[j]) * u * u)
+            };
+            assert!(
+                (stonefish(speed) - fitted(speed)).abs() < 1e-9 * fitted(speed),
+                "{axis} at {speed}: {} vs {}",
+                stonefish(speed),
+                fitted(speed)
+            );
+            assert!(stonefish(2.0 * speed) > fitted(2.0 * speed));
+        }
+        assert!(out.notes.iter().any(|n| n.contains("cubic")));
     }
 }

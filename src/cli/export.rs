@@ -12,6 +12,8 @@ pub enum TargetArg {
     Uuv,
     /// PythonVehicleSimulator: a vehicle class (Python module) its main loop flies.
     Pvs,
+    /// Stonefish: a scenario with the robot as a dynamic cylinder and its drag overrides.
+    Stonefish,
 }
 
 impl From<TargetArg> for Target {
@@ -20,6 +22,7 @@ impl From<TargetArg> for Target {
             TargetArg::Gz => Target::Gz,
             TargetArg::Uuv => Target::Uuv,
             TargetArg::Pvs => Target::Pvs,
+            TargetArg::Stonefish => Target::Stonefish,
         }
     }
 }
@@ -39,10 +42,15 @@ pub struct ExportArgs {
     /// A scenario whose [robot] gives the rigid body and hull (default: the report's robot).
     #[arg(long)]
     pub scenario: Option<PathBuf>,
+    /// The speed at which a drag law unlike the fitted one is matched to it (Stonefish's
+    /// is cubic in the speed), m/s.
+    #[arg(long, default_value_t = 1.0, value_parser = super::values::positive)]
+    pub speed: f64,
     /// Ballast water in the tank, litres (within the robot's capacity): part of the mass.
     #[arg(long, default_value_t = 0.0, value_parser = super::values::non_negative)]
     pub ballast_l: f64,
-    /// Output file (SDF for gz, URDF for uuv, a Python module for pvs).
+    /// Output file (SDF for gz, URDF for uuv, a Python module for pvs, a scenario XML for
+    /// stonefish).
     #[arg(short, long)]
     pub output: PathBuf,
 }
@@ -70,11 +78,15 @@ impl ExportArgs {
         let body = Body::of(&robot, self.ballast_l);
         let fossen = export::reduce(&file, self.rudder, body, &self.coefficients)?;
         let target = Target::from(self.to);
+        let options = export::Options {
+            thruster_m: robot.thruster_position_m,
+            speed_mps: self.speed,
+        };
         let out = export::export(
             target,
             &fossen,
             &self.coefficients.display().to_string(),
-            robot.thruster_position_m,
+            options,
         );
         crate::io::write_atomic(&self.output, out.text.as_bytes())?;
         eprintln!(

@@ -21,6 +21,7 @@
 pub mod gz;
 mod model;
 pub mod pvs;
+pub mod stonefish;
 pub mod uuv;
 mod xml;
 
@@ -44,6 +45,8 @@ pub enum Target {
     Uuv,
     /// PythonVehicleSimulator: a vehicle class (Python module) its main loop flies.
     Pvs,
+    /// Stonefish: a scenario with the robot as a dynamic cylinder and its drag overrides.
+    Stonefish,
 }
 
 impl Target {
@@ -53,6 +56,7 @@ impl Target {
             Target::Gz => "gz",
             Target::Uuv => "uuv",
             Target::Pvs => "pvs",
+            Target::Stonefish => "stonefish",
         }
     }
 }
@@ -241,12 +245,22 @@ fn manoeuvring(m: &Manoeuvring, f: &mut Fossen, path: &Path) -> Result<()> {
     Ok(())
 }
 
-/// Write `fossen` for `target`; `source` names the coefficient file in the header;
-/// `thruster_m` is the thruster's position (body axes, m) for the targets that fly it.
-pub fn export(target: Target, fossen: &Fossen, source: &str, thruster_m: [f64; 3]) -> Export {
+/// What a writer needs besides the reduction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Options {
+    /// The thruster's position, body axes, m (the targets that fly it).
+    pub thruster_m: [f64; 3],
+    /// The speed at which a target's drag law is matched to the fitted one where the two
+    /// laws differ (Stonefish's is cubic), m/s.
+    pub speed_mps: f64,
+}
+
+/// Write `fossen` for `target`; `source` names the coefficient file in the header.
+pub fn export(target: Target, fossen: &Fossen, source: &str, options: Options) -> Export {
     match target {
         Target::Gz => gz::write(fossen, source),
         Target::Uuv => uuv::write(fossen, source),
-        Target::Pvs => pvs::write(fossen, source, thruster_m),
+        Target::Pvs => pvs::write(fossen, source, options.thruster_m),
+        Target::Stonefish => stonefish::write(fossen, source, options.speed_mps),
     }
 }

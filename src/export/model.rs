@@ -57,6 +57,8 @@ pub struct Body {
     pub diameter_m: f64,
     /// Gravity, m/s^2.
     pub gravity_m_s2: f64,
+    /// The hull (for targets that take the geometry).
+    pub hull: hydrosim::hull::Hull,
 }
 
 impl Body {
@@ -76,6 +78,7 @@ impl Body {
             length_m: fore - aft,
             diameter_m: 2.0 * robot.hull.max_radius(),
             gravity_m_s2: robot.gravity_m_s2,
+            hull: robot.hull.clone(),
         }
     }
 
@@ -138,6 +141,7 @@ mod tests {
             length_m: 0.27,
             diameter_m: 0.27,
             gravity_m_s2: 9.81,
+            hull: hydrosim::hull::Hull::default(),
         };
         let mut m_a = [[0.0; 6]; 6];
         for k in 0..3 {
