@@ -549,3 +549,40 @@ fn the_stonefish_export_reads_back_and_stonefishs_law_gives_the_fitted_drag_at_t
         assert!(out.notes.iter().any(|n| n.contains("cubic")));
     }
 }
+
+#[test]
+fn export_refuses_a_captive_model_fit_it_cannot_represent() {
+    // Roddy (1990)'s drift series (tests/fixtures/roddy1990) fits as total forces, without
+    // single-axis sets: no constant Fossen model follows from the file alone.
+    let dir = tempfile::tempdir().unwrap();
+    let coeffs = dir.path().join("roddy.json");
+    let fit = Command::new(env!("CARGO_BIN_EXE_hydrofit"))
+        .arg("fit")
+        .arg(root().join("tests/fixtures/roddy1990/config2_drift"))
+        .arg("-o")
+        .arg(&coeffs)
+        .output()
+        .unwrap();
+    assert!(
+        fit.status.success(),
+        "{}",
+        String::from_utf8_lossy(&fit.stderr)
+    );
+    for to in ["gz", "uuv", "pvs", "stonefish"] {
+        let out = dir.path().join(format!("robot.{to}"));
+        let o = Command::new(env!("CARGO_BIN_EXE_hydrofit"))
+            .args(["export", "--to", to])
+            .arg(&coeffs)
+            .arg("-o")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{to}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.contains("roddy.json") && err.contains("total forces"),
+            "{err}"
+        );
+        assert!(!out.exists());
+    }
+}

@@ -66,7 +66,25 @@ impl Target {
 /// manoeuvring planes fitted as total forces (captive-model data: their sets would have to
 /// be rebuilt from the derivatives, which this reduction does not do).
 pub fn reduce(file: &CoefficientFile, rudder_deg: f64, body: Body, path: &Path) -> Result<Fossen> {
+    if let Some(m) = &file.manoeuvring {
+        for plane in [Plane::Horizontal, Plane::Vertical] {
+            if m.plane(plane).is_some_and(|fit| !fit.form.is_increment()) {
+                return Err(Error::invalid(
+                    path,
+                    None,
+                    format!("the {} plane's derivatives are fitted as total forces (captive-model data without single-axis runs): exporting them needs damping sets rebuilt from the derivatives, which hydrofit does not do yet; no file written", plane.name()),
+                ));
+            }
+        }
+    }
     let angles = file.rudder_angles();
+    if angles.is_empty() {
+        return Err(Error::invalid(
+            path,
+            None,
+            "the file has no single-axis damping sets to export",
+        ));
+    }
     let (lo, hi) = angles
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
@@ -101,7 +119,7 @@ pub fn reduce(file: &CoefficientFile, rudder_deg: f64, body: Body, path: &Path) 
         file.rotational.source
     ));
     match &file.manoeuvring {
-        Some(m) => manoeuvring(m, &mut f, path)?,
+        Some(m) => manoeuvring(m, &mut f),
         None => f.notes.push(
             "no manoeuvring derivatives in the file (no combined-motion runs): the lift of a hull at a drift angle and the Munk moment's fitted part are not exported; hydrosim adds its analytic lift model, the targets fly without it".into(),
         ),
@@ -164,17 +182,7 @@ fn sets(file: &CoefficientFile, rudder_deg: f64, f: &mut Fossen, path: &Path) ->
 }
 
 /// The manoeuvring derivatives as forward-speed terms, less the added-mass coupling.
-fn manoeuvring(m: &Manoeuvring, f: &mut Fossen, path: &Path) -> Result<()> {
-    for plane in [Plane::Horizontal, Plane::Vertical] {
-        let Some(fit) = m.plane(plane) else { continue };
-        if !fit.form.is_increment() {
-            return Err(Error::invalid(
-                path,
-                None,
-                format!("the {} plane's derivatives are fitted as total forces (captive-model data); exporting them needs the sets rebuilt from them, which hydrofit does not do yet", plane.name()),
-            ));
-        }
-    }
+fn manoeuvring(m: &Manoeuvring, f: &mut Fossen) {
     // The bilinear u nu_j part of C_A(nu) nu, which the targets subtract with the rest.
     let coupling = |j: usize, plane: Plane| -> [f64; 6] {
         let mut both = [0.0; 6];
@@ -242,7 +250,6 @@ fn manoeuvring(m: &Manoeuvring, f: &mut Fossen, path: &Path) -> Result<()> {
         "manoeuvring derivatives (u v, u r, u w, u q) as forward-speed terms{}; their rudder dependence is the fit's pooled value",
         if includes { less } else { "" }
     ));
-    Ok(())
 }
 
 /// What a writer needs besides the reduction.
