@@ -5,7 +5,7 @@
 //! v_k v_j`, Hydrodynamics.cc) in the link's REP-103 axes (x forward, y port, z up).
 
 use super::model::{Export, Fossen};
-use super::xml::{comment, flu3, num, FRD_TO_FLU};
+use super::xml::{flu3, header, num, FRD_TO_FLU};
 
 /// SNAME letters of the force rows and the velocity columns, as the system builds its tags.
 const FORCE: [char; 6] = ['x', 'y', 'z', 'k', 'm', 'n'];
@@ -84,16 +84,7 @@ pub fn write(f: &Fossen, source: &str) -> Export {
     notes.push("restoring: gz-sim's Buoyancy system from the collision cylinder, not hydrosim's buoyancy table; no thruster, rudder servo, ballast or moving battery".into());
     let cog = flu3(f.body.cog_m);
     let i = inertia_at_cog(f);
-    let mut s = String::new();
-    s.push_str("<?xml version=\"1.0\"?>\n");
-    s.push_str(&format!(
-        "<!-- hydrofit export to gz-sim from {} at rudder {} deg -->\n",
-        comment(source),
-        num(f.rudder_deg)
-    ));
-    for n in &notes {
-        s.push_str(&format!("<!-- {} -->\n", comment(n)));
-    }
+    let mut s = header("gz-sim", source, f.rudder_deg, &notes);
     s.push_str("<sdf version=\"1.11\">\n  <model name=\"hydrofit_robot\">\n    <link name=\"base_link\">\n      <inertial>\n");
     s.push_str(&format!(
         "        <pose>{} {} {} 0 0 0</pose>\n        <mass>{}</mass>\n        <inertia>\n",

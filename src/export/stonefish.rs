@@ -12,7 +12,7 @@
 //! Stonefish sums them.
 
 use super::model::{Export, Fossen};
-use super::xml::{comment, num, nums};
+use super::xml::{header, num, nums};
 use crate::tables::stl::{mesh_hull, Tri};
 
 /// `(S_q, S_f)` for a translation along body axis `j` at unit speed over `mesh`: the sizes of
@@ -98,15 +98,7 @@ pub fn write(f: &Fossen, source: &str, speed: f64) -> Export {
     let r2 = b.cog_m.iter().map(|v| v * v).sum::<f64>();
     let i_cg: [f64; 3] =
         std::array::from_fn(|k| b.inertia_kgm2[k][k] - b.mass_kg * (r2 - b.cog_m[k] * b.cog_m[k]));
-    let mut s = String::from("<?xml version=\"1.0\"?>\n");
-    s.push_str(&format!(
-        "<!-- hydrofit export to Stonefish from {} at rudder {} deg -->\n",
-        comment(source),
-        num(f.rudder_deg)
-    ));
-    for n in &notes {
-        s.push_str(&format!("<!-- {} -->\n", comment(n)));
-    }
+    let mut s = header("Stonefish", source, f.rudder_deg, &notes);
     s.push_str(&format!(
         "<scenario>\n  <environment>\n    <ned latitude=\"0.0\" longitude=\"0.0\"/>\n    <ocean>\n      <water density=\"{}\"/>\n    </ocean>\n  </environment>\n  <materials>\n    <material name=\"Hull\" density=\"{}\" restitution=\"0.5\"/>\n  </materials>\n  <looks>\n    <look name=\"Yellow\" rgb=\"1.0 0.9 0.0\" roughness=\"0.3\"/>\n  </looks>\n",
         num(f.density_kg_m3),

@@ -5,7 +5,7 @@
 //! `F` = `linear_damping_forward_speed` and `Q` the diagonal of `quadratic_damping`.
 
 use super::model::{added_mass_margin, Export, Fossen, Mat6};
-use super::xml::{comment, flu3, num, nums};
+use super::xml::{flu3, header, num, nums};
 
 /// The plugin's three damping matrices of `f`: `(linear, forward_speed, quadratic)` (the
 /// quadratic one diagonal: the plugin reads only its diagonal), SNAME axes.
@@ -97,16 +97,7 @@ pub fn write(f: &Fossen, source: &str) -> Export {
             .collect::<Vec<_>>()
             .join("\n")
     };
-    let mut s = String::new();
-    s.push_str("<?xml version=\"1.0\"?>\n");
-    s.push_str(&format!(
-        "<!-- hydrofit export to UUV Simulator from {} at rudder {} deg -->\n",
-        comment(source),
-        num(f.rudder_deg)
-    ));
-    for n in &notes {
-        s.push_str(&format!("<!-- {} -->\n", comment(n)));
-    }
+    let mut s = header("UUV Simulator", source, f.rudder_deg, &notes);
     s.push_str("<robot name=\"hydrofit_robot\">\n  <link name=\"base_link\">\n    <inertial>\n");
     s.push_str(&format!(
         "      <origin xyz=\"{}\" rpy=\"0 0 0\"/>\n      <mass value=\"{}\"/>\n      <inertia ixx=\"{}\" ixy=\"{}\" ixz=\"{}\" iyy=\"{}\" iyz=\"{}\" izz=\"{}\"/>\n    </inertial>\n",

@@ -29,3 +29,18 @@ pub const FRD_TO_FLU: [f64; 6] = [1.0, -1.0, -1.0, 1.0, -1.0, -1.0];
 pub fn flu3(v: [f64; 3]) -> [f64; 3] {
     [v[0], -v[1], -v[2]]
 }
+
+/// The XML declaration and the comments every export starts with: what it is, from which
+/// file, at which rudder angle, and one comment per approximation.
+pub fn header(target: &str, source: &str, rudder_deg: f64, notes: &[String]) -> String {
+    let mut s = String::from("<?xml version=\"1.0\"?>\n");
+    s.push_str(&format!(
+        "<!-- hydrofit export to {target} from {} at rudder {} deg -->\n",
+        comment(source),
+        num(rudder_deg)
+    ));
+    for n in notes {
+        s.push_str(&format!("<!-- {} -->\n", comment(n)));
+    }
+    s
+}
