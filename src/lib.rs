@@ -14,6 +14,7 @@
 
 pub mod batch;
 pub mod cli;
+pub mod diff;
 pub mod error;
 pub mod export;
 pub mod fit;

@@ -6,6 +6,7 @@ mod batch;
 mod captive;
 mod cli;
 mod commit;
+mod diff;
 mod export;
 mod fit;
 mod manoeuvring;

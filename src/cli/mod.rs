@@ -3,6 +3,7 @@
 //! [`tools`]: added mass, simulate, manoeuvres, synth), and a short dispatch; `run` reuses
 //! the others. [`Layout`] knows where outputs go. `main.rs` only parses and calls [`run`].
 
+mod diff;
 mod export;
 mod hydrostatics;
 mod layout;
@@ -11,6 +12,7 @@ mod pipeline;
 mod tools;
 mod values;
 
+pub use diff::DiffArgs;
 pub use export::{ExportArgs, TargetArg};
 pub use hydrostatics::{BuoyancyArgs, CrosscheckArgs, EquilibriumArgs};
 pub use layout::Layout;
@@ -73,6 +75,11 @@ pub enum Command {
     /// a model SDF, UUV Simulator's fossen model in a URDF), at one rudder angle, with every
     /// approximation printed and written into the file.
     Export(ExportArgs),
+    /// Two coefficient files compared in units of their standard errors: per term the old
+    /// and new value, the change, its z (with the correlation of the fits' shared points)
+    /// and a family-wise flag; sets added and removed, noise model and added mass; Markdown
+    /// on stdout (JSON with --json), a PNG with --plots.
+    Diff(DiffArgs),
 }
 
 impl Command {
@@ -91,6 +98,7 @@ impl Command {
             Command::Manoeuvres(a) => a.run(),
             Command::Synth(a) => a.run(),
             Command::Export(a) => a.run(),
+            Command::Diff(a) => a.run(),
         }
     }
 }

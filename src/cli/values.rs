@@ -30,6 +30,14 @@ pub fn non_negative(s: &str) -> Result<f64, String> {
     }
 }
 
+/// A probability strictly between 0 and 1 (a significance level).
+pub fn probability(s: &str) -> Result<f64, String> {
+    match finite(s)? {
+        v if v > 0.0 && v < 1.0 => Ok(v),
+        v => Err(format!("expected a number between 0 and 1, found {v}")),
+    }
+}
+
 /// A water density, 500 to 2000 kg/m^3 (fresh water 1000, sea water 1025).
 pub fn density(s: &str) -> Result<f64, String> {
     match finite(s)? {

@@ -2,6 +2,7 @@
 //! and Markdown reports. This stage reads results and computes nothing the numbers depend on.
 
 pub mod buoyancy_plots;
+pub mod diff_plots;
 pub mod fit_plots;
 pub mod manoeuvring_plots;
 pub mod sim_plots;

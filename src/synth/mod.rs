@@ -195,7 +195,7 @@ fn measured(tau_model: &[f64; 6], opts: &SynthOptions, rng: &mut Rng) -> [f64; 6
 
 /// Write a synthetic batch into `dir` (created if needed) and return its ground truth.
 pub fn write_batch(dir: &Path, opts: &SynthOptions) -> Result<Truth> {
-    let model = truth_model();
+    let model = opts.model.clone().unwrap_or_else(truth_model);
     let frame = example_frame()?;
     let mut rng = Rng(opts.seed);
     let keys = RunKey::grid();

@@ -25,6 +25,11 @@ pub struct SynthOptions {
     /// rotating-frame runs) from the true derivatives of [`manoeuvring::true_derivatives`].
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub manoeuvring: bool,
+    /// The drag model the batch is made from (absent: [`super::truth_model`], the
+    /// documented ground truth); a test changes a few of its parameters to make a second
+    /// campaign whose truth differs in known terms.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model: Option<hydrosim::analytic::DragModel>,
 }
 
 /// Settings of a realistic batch: runs stopped while their start-up oscillation is still
@@ -116,6 +121,7 @@ impl Default for SynthOptions {
             iteration_noise_rel: 5e-6,
             realism: None,
             manoeuvring: false,
+            model: None,
         }
     }
 }
