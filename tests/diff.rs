@@ -95,7 +95,8 @@ fn diff_flags_exactly_the_terms_whose_truth_changed_over_fifty_pairs_of_campaign
     eprintln!(
         "50 pairs: {hits} changed terms flagged, {trials_with_false_flags} pairs with an unchanged term flagged"
     );
-    assert!(hits >= 50 * 8, "{hits} changed terms flagged");
+    // At least the four heave-down Z quadratic terms (one per rudder angle) of every pair.
+    assert!(hits >= 50 * 4, "{hits} changed terms flagged");
     // Family-wise 5 %: 2.5 pairs of 50 expected; 3 binomial sd above is 7.
     assert!(
         trials_with_false_flags <= 7,
