@@ -180,7 +180,9 @@ pub struct MassProperties {
     pub inertia: Mat3,
 }
 
-fn point_inertia(m: f64, r: Vec3) -> Mat3 {
+/// The inertia of a point mass `m` (kg) at `r` (m) about the origin, kg m^2: the
+/// parallel-axis term `m (|r|^2 I - r r')`.
+pub fn point_inertia(m: f64, r: Vec3) -> Mat3 {
     let r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
     std::array::from_fn(|i| {
         std::array::from_fn(|j| m * (if i == j { r2 } else { 0.0 } - r[i] * r[j]))

@@ -30,17 +30,13 @@ fn variance(f: &CoefficientFile, s: &FittedSet, p: &PointRecord, i: usize) -> f6
     })
 }
 
-/// `G = (X' W X)^-1 X' W` of a series, one column per kept point; `None` when `X' W X` is
-/// singular.
-fn gain(
-    f: &CoefficientFile,
-    s: &FittedSet,
-    pts: &[&PointRecord],
-    i: usize,
-) -> Option<Vec<[f64; 2]>> {
-    let rows: Vec<([f64; 2], f64)> = pts
+/// `G = (X' W X)^-1 X' W` of a series at velocities `nu` with point variances `var`, one
+/// column per point; `None` when `X' W X` is singular.
+fn gain(nu: &[f64], var: &[f64]) -> Option<Vec<[f64; 2]>> {
+    let rows: Vec<([f64; 2], f64)> = nu
         .iter()
-        .map(|p| ([p.nu, p.nu * p.nu.abs()], 1.0 / variance(f, s, p, i)))
+        .zip(var)
+        .map(|(&v, &s2)| ([v, v * v.abs()], 1.0 / s2))
         .collect();
     let mut a = [[0.0; 2]; 2];
     for (x, w) in &rows {
@@ -70,6 +66,31 @@ fn gain(
     )
 }
 
+/// One fit of a series: its kept points, their variances and the fit's gain.
+struct Fit<'a> {
+    points: Vec<&'a PointRecord>,
+    var: Vec<f64>,
+    gain: Option<Vec<[f64; 2]>>,
+}
+
+impl<'a> Fit<'a> {
+    fn of(f: &CoefficientFile, s: &'a FittedSet, i: usize) -> Self {
+        let points = kept(s, i);
+        let var: Vec<f64> = points.iter().map(|p| variance(f, s, p, i)).collect();
+        let nu: Vec<f64> = points.iter().map(|p| p.nu).collect();
+        let gain = gain(&nu, &var);
+        Fit { points, var, gain }
+    }
+
+    /// The variance of estimate `t` (0: L, 1: Q) by the gain.
+    fn variance_of(&self, g: &[[f64; 2]], t: usize) -> f64 {
+        g.iter()
+            .zip(&self.var)
+            .map(|(gk, v)| gk[t] * gk[t] * v)
+            .sum()
+    }
+}
+
 /// The correlation of series `i` of set `x` (file `a`) and set `y` (file `b`).
 pub fn correlation(
     a: &CoefficientFile,
@@ -78,12 +99,14 @@ pub fn correlation(
     y: &FittedSet,
     i: usize,
 ) -> Shared {
-    let (pa, pb) = (kept(x, i), kept(y, i));
-    let pairs: Vec<(usize, usize)> = pa
+    let (fa, fb) = (Fit::of(a, x, i), Fit::of(b, y, i));
+    let pairs: Vec<(usize, usize)> = fa
+        .points
         .iter()
         .enumerate()
         .filter_map(|(k, p)| {
-            pb.iter()
+            fb.points
+                .iter()
                 .position(|q| q.run == p.run && q.nu == p.nu && q.tau == p.tau)
                 .map(|l| (k, l))
         })
@@ -92,25 +115,19 @@ pub fn correlation(
         correlation: [0.0; 2],
         shared: pairs.len(),
     };
+    let (Some(ga), Some(gb)) = (&fa.gain, &fb.gain) else {
+        return none;
+    };
     if pairs.is_empty() {
         return none;
     }
-    let (Some(ga), Some(gb)) = (gain(a, x, &pa, i), gain(b, y, &pb, i)) else {
-        return none;
-    };
-    let var =
-        |g: &[[f64; 2]], f: &CoefficientFile, s: &FittedSet, pts: &[&PointRecord], t: usize| {
-            g.iter()
-                .zip(pts)
-                .map(|(gk, p)| gk[t] * gk[t] * variance(f, s, p, i))
-                .sum::<f64>()
-        };
     let correlation = [0, 1].map(|t| {
+        // A shared point's variance is the first file's.
         let cov: f64 = pairs
             .iter()
-            .map(|&(k, l)| ga[k][t] * gb[l][t] * variance(a, x, pa[k], i))
+            .map(|&(k, l)| ga[k][t] * gb[l][t] * fa.var[k])
             .sum();
-        let d = (var(&ga, a, x, &pa, t) * var(&gb, b, y, &pb, t)).sqrt();
+        let d = (fa.variance_of(ga, t) * fb.variance_of(gb, t)).sqrt();
         if d > 0.0 {
             (cov / d).clamp(-1.0, 1.0)
         } else {

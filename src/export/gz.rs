@@ -63,17 +63,10 @@ pub fn added_mass_tags(f: &Fossen) -> Vec<(String, f64)> {
     out
 }
 
-/// The inertia about the centre of gravity, from the inertia about CO (FRD), in FLU.
+/// The inertia about the centre of gravity in FLU axes.
 fn inertia_at_cog(f: &Fossen) -> [[f64; 3]; 3] {
-    let (m, r, i_o) = (f.body.mass_kg, f.body.cog_m, f.body.inertia_kgm2);
-    let r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-    let t = [1.0, -1.0, -1.0];
-    std::array::from_fn(|a| {
-        std::array::from_fn(|b| {
-            let parallel = m * (if a == b { r2 } else { 0.0 } - r[a] * r[b]);
-            t[a] * t[b] * (i_o[a][b] - parallel)
-        })
-    })
+    let (i, t) = (f.body.inertia_at_cog(), FRD_TO_FLU);
+    std::array::from_fn(|a| std::array::from_fn(|b| t[a] * t[b] * i[a][b]))
 }
 
 /// The model SDF.

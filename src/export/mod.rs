@@ -2,7 +2,8 @@
 //! constant-coefficient Fossen form those simulators hold ([`Fossen`]), with every
 //! approximation that takes written down ([`Fossen::notes`]), and one writer per target
 //! (`gz`: gz-sim's Hydrodynamics system in a minimal model SDF; `uuv`: UUV Simulator's
-//! `fossen` hydrodynamic model in a URDF).
+//! `fossen` hydrodynamic model in a URDF; `pvs`: a PythonVehicleSimulator vehicle class;
+//! `stonefish`: a Stonefish scenario with its drag overrides).
 //!
 //! hydrosim's model is richer than any target: damping sets per rudder angle and per
 //! direction of each velocity, manoeuvring derivatives fitted as increments, a buoyancy
@@ -14,9 +15,10 @@
 //!   (exact for the quadratic part in both directions) and `L` the mean of the two (the
 //!   one approximation of the sets: no target has a `|nu_j|` term);
 //! - the rotational terms as they are;
-//! - the manoeuvring derivatives `u v`, `u r`, `u w`, `u q` as forward-speed terms, less
-//!   the part of the added-mass Coriolis force bilinear in u that the targets compute
-//!   themselves (the fitted derivatives include it: steady CFD sees the Munk moment).
+//! - the manoeuvring derivatives `u v`, `u r`, `u w`, `u q` as forward-speed terms, with
+//!   the part of the added-mass Coriolis force bilinear in u put back: the fitted
+//!   derivatives hold it (steady CFD sees the Munk moment) and the targets apply all of
+//!   `-C_A(nu) nu` themselves, so it must count once.
 
 pub mod gz;
 mod model;
@@ -50,7 +52,7 @@ pub enum Target {
 }
 
 impl Target {
-    /// `gz` or `uuv`.
+    /// `gz`, `uuv`, `pvs` or `stonefish`, as on the command line.
     pub fn name(self) -> &'static str {
         match self {
             Target::Gz => "gz",
@@ -67,7 +69,7 @@ impl Target {
 /// be rebuilt from the derivatives, which this reduction does not do).
 pub fn reduce(file: &CoefficientFile, rudder_deg: f64, body: Body, path: &Path) -> Result<Fossen> {
     if let Some(m) = &file.manoeuvring {
-        for plane in [Plane::Horizontal, Plane::Vertical] {
+        for plane in Plane::ALL {
             if m.plane(plane).is_some_and(|fit| !fit.form.is_increment()) {
                 return Err(Error::invalid(
                     path,
@@ -181,23 +183,15 @@ fn sets(file: &CoefficientFile, rudder_deg: f64, f: &mut Fossen, path: &Path) ->
     Ok(())
 }
 
-/// The manoeuvring derivatives as forward-speed terms, less the added-mass coupling.
+/// The manoeuvring derivatives as forward-speed terms, the added-mass coupling put back.
 fn manoeuvring(m: &Manoeuvring, f: &mut Fossen) {
-    // The bilinear u nu_j part of C_A(nu) nu, which the targets subtract with the rest.
+    // The u nu_j coefficients of C_A(nu) nu (bilinear, so u = nu_j = 1 gives them), which
+    // the targets subtract with the rest of it.
     let coupling = |j: usize, plane: Plane| -> [f64; 6] {
-        let mut both = [0.0; 6];
-        both[0] = 1.0;
-        both[j] = 1.0;
-        let mut u = [0.0; 6];
-        u[0] = 1.0;
-        let mut only = [0.0; 6];
-        only[j] = 1.0;
-        let (a, b, c) = (
-            added_mass_coupling(&f.added_mass, both, plane),
-            added_mass_coupling(&f.added_mass, u, plane),
-            added_mass_coupling(&f.added_mass, only, plane),
-        );
-        std::array::from_fn(|i| a[i] - b[i] - c[i])
+        let mut nu = [0.0; 6];
+        nu[0] = 1.0;
+        nu[j] = 1.0;
+        added_mass_coupling(&f.added_mass, nu, plane)
     };
     let includes = m.includes_added_mass_coupling;
     for (plane, j, term) in [
@@ -245,7 +239,7 @@ fn manoeuvring(m: &Manoeuvring, f: &mut Fossen) {
             }
         }
     }
-    let less = ", less the added-mass coupling (Munk moment) the target computes from M_A";
+    let less = ", with the added-mass coupling (Munk moment) the target computes from M_A put back so that it counts once";
     f.notes.push(format!(
         "manoeuvring derivatives (u v, u r, u w, u q) as forward-speed terms{}; their rudder dependence is the fit's pooled value",
         if includes { less } else { "" }

@@ -82,6 +82,13 @@ impl Body {
         }
     }
 
+    /// The inertia tensor about the centre of gravity, kg m^2: the tensor about CO less the
+    /// parallel-axis term of the whole mass at the centre of gravity.
+    pub fn inertia_at_cog(&self) -> [[f64; 3]; 3] {
+        let parallel = hydrosim::robot::point_inertia(self.mass_kg, self.cog_m);
+        std::array::from_fn(|a| std::array::from_fn(|b| self.inertia_kgm2[a][b] - parallel[a][b]))
+    }
+
     /// `M_RB` about CO (kg, kg m, kg m^2).
     pub fn rigid_body_mass(&self) -> Mat6 {
         hydrosim::dynamics::rigid_body_mass(self.mass_kg, self.cog_m, self.inertia_kgm2)

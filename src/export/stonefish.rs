@@ -95,9 +95,8 @@ pub fn write(f: &Fossen, source: &str, speed: f64) -> Export {
     let mut notes = f.notes.clone();
     notes.extend(extra);
     let b = &f.body;
-    let r2 = b.cog_m.iter().map(|v| v * v).sum::<f64>();
-    let i_cg: [f64; 3] =
-        std::array::from_fn(|k| b.inertia_kgm2[k][k] - b.mass_kg * (r2 - b.cog_m[k] * b.cog_m[k]));
+    let i = b.inertia_at_cog();
+    let i_cg = [i[0][0], i[1][1], i[2][2]];
     let mut s = header("Stonefish", source, f.rudder_deg, &notes);
     s.push_str(&format!(
         "<scenario>\n  <environment>\n    <ned latitude=\"0.0\" longitude=\"0.0\"/>\n    <ocean>\n      <water density=\"{}\"/>\n    </ocean>\n  </environment>\n  <materials>\n    <material name=\"Hull\" density=\"{}\" restitution=\"0.5\"/>\n  </materials>\n  <looks>\n    <look name=\"Yellow\" rgb=\"1.0 0.9 0.0\" roughness=\"0.3\"/>\n  </looks>\n",

@@ -5,7 +5,7 @@
 //! `F` = `linear_damping_forward_speed` and `Q` the diagonal of `quadratic_damping`.
 
 use super::model::{added_mass_margin, Export, Fossen, Mat6};
-use super::xml::{flu3, header, num, nums};
+use super::xml::{flu3, header, num, nums, FRD_TO_FLU};
 
 /// The plugin's three damping matrices of `f`: `(linear, forward_speed, quadratic)` (the
 /// quadratic one diagonal: the plugin reads only its diagonal), SNAME axes.
@@ -84,13 +84,8 @@ pub fn write(f: &Fossen, source: &str) -> Export {
     let (lin, fwd, quad) = matrices(f);
     let cog = flu3(f.body.cog_m);
     let cob = flu3(f.body.cob_m);
-    let i = f.body.inertia_kgm2;
-    let (m, r) = (f.body.mass_kg, f.body.cog_m);
-    let r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-    let t = [1.0, -1.0, -1.0];
-    let ic = |a: usize, b: usize| {
-        t[a] * t[b] * (i[a][b] - m * (if a == b { r2 } else { 0.0 } - r[a] * r[b]))
-    };
+    let (i, m) = (f.body.inertia_at_cog(), f.body.mass_kg);
+    let ic = |a: usize, b: usize| FRD_TO_FLU[a] * FRD_TO_FLU[b] * i[a][b];
     let rows = |m: &Mat6| {
         m.iter()
             .map(|row| format!("          {}", nums(row.iter().copied())))
