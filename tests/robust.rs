@@ -673,3 +673,55 @@ fn a_forces_only_batch_is_fitted_and_records_the_moments_as_absent() {
         assert!(x.stats[3].fixed_zero && x.set.linear[3] == 0.0);
     }
 }
+
+/// Masking in realistic campaigns: two outliers on a true-zero term in one series outvote
+/// its good points and a good point is dropped instead. In seed 2000 (rudder 0, surge astern,
+/// K: outliers at 0.3 and 0.6 m/s, the good 0.9 and 1.5 m/s dropped) and seed 3000 (rudder 0,
+/// surge ahead, M: outliers at 0.6 and 1.2 m/s of four runs, the good 1.5 m/s dropped) the
+/// fitted L and Q were 38 and 52 standard errors from the truth (0) without the posterior over
+/// the choices of outliers. With it, the other choice is listed (posterior at least 0.05) and
+/// its spread is in the standard errors: both within 3 of them.
+#[test]
+fn masked_outliers_of_realistic_campaigns_are_in_the_standard_errors() {
+    for (seed, axis, dir, comp) in [
+        (
+            2000,
+            VelocityAxis::U,
+            Direction::Negative,
+            ForceComponent::K,
+        ),
+        (
+            3000,
+            VelocityAxis::U,
+            Direction::Positive,
+            ForceComponent::M,
+        ),
+    ] {
+        let (_dir, b, truth) = realistic(&SynthOptions::realistic(seed));
+        let (f, _) = fit::fit_batch(&b).unwrap();
+        let s = f
+            .sets
+            .iter()
+            .find(|s| s.set.rudder_deg == 0.0 && s.set.axis == axis && s.set.direction == dir)
+            .unwrap();
+        let t = truth
+            .sets
+            .iter()
+            .find(|t| t.rudder_deg == 0.0 && t.axis == axis && t.direction == dir)
+            .unwrap();
+        let i = comp.index();
+        let st = &s.stats[i];
+        let a = st.outlier_ambiguity.as_ref().expect("ambiguity recorded");
+        assert!(a.probability >= 0.05, "seed {seed}: {a:?}");
+        for (k, (fit, want)) in [
+            (s.set.linear[i], t.linear[i]),
+            (s.set.quadratic[i], t.quadratic[i]),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let z = (fit - want) / st.std_error[k];
+            assert!(z.abs() < 3.0, "seed {seed} term {k}: z {z}");
+        }
+    }
+}

@@ -123,6 +123,21 @@ pub struct TermStats {
     /// nothing checks the fitted values.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub unverifiable: bool,
+    /// The posterior probability, under a contaminated normal, that another choice of
+    /// outliers than the one made is right, and the speeds that choice leaves out; its
+    /// spread is in the standard errors. Absent when below 0.001.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub outlier_ambiguity: Option<OutlierAmbiguity>,
+}
+
+/// Another choice of a series' outliers that the data do not rule out.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct OutlierAmbiguity {
+    /// Posterior probability that a choice other than the one made is right.
+    pub probability: f64,
+    /// Velocity components nu_j (m/s) of the points the most probable other choice leaves
+    /// out.
+    pub alternative_drops: Vec<f64>,
 }
 
 /// One run a set was fitted from: the provenance of a point.

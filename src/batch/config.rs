@@ -481,6 +481,10 @@ fn validate_fit(f: &crate::fit::config::FitConfig, path: &Path) -> Result<()> {
                 .into(),
         );
     }
+    let (rate, width) = (f.outlier_rate, f.outlier_width);
+    if !(rate > 0.0 && rate < 0.5 && width > 1.0 && width < 1e6) {
+        return bad(format!("fit: outlier_rate must be in (0, 0.5) and outlier_width in (1, 1e6), found {rate} and {width}"));
+    }
     if let Some(l) = f.prime_length_m {
         if !(l.is_finite() && l > 0.0 && l <= 1000.0) {
             return bad(format!(

@@ -164,6 +164,9 @@ fn fit(b: &Batch, coef: &Path, report_dir: &Path, plots: Option<&Path>) -> crate
     for n in flagged(&file, SeriesFlag::Unverifiable) {
         println!("  unverifiable (no more points than terms, nothing checks it): {n}");
     }
+    for n in flagged(&file, SeriesFlag::AmbiguousOutliers) {
+        println!("  ambiguous outliers (their spread is in the standard errors): {n}");
+    }
     println!("coefficients: {}", coef.display());
     println!("fit report: {}", report.display());
     if let Some(p) = plots {

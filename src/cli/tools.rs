@@ -124,11 +124,12 @@ fn synth(a: &SynthArgs) -> crate::Result<()> {
     };
     if let Some(r) = d.realism.as_mut() {
         r.single_print_every = a.single_print_every;
-    } else if a.single_print_every > 0 {
+        r.persistent = a.persistent;
+    } else if a.single_print_every > 0 || a.persistent > 0 {
         return Err(crate::Error::invalid(
             &a.out_dir,
             None,
-            "--single-print-every needs --realistic (the example's formats are fixed)",
+            "--single-print-every and --persistent need --realistic (the example's histories are fixed)",
         ));
     }
     let opts = SynthOptions {
@@ -249,6 +250,10 @@ pub struct SynthArgs {
     /// the end, as `report forces` writes it (0: none).
     #[arg(long, default_value_t = 0)]
     pub single_print_every: usize,
+    /// With --realistic: this many runs oscillate to the end without decaying (2 % of each
+    /// component, periods of 100 to 250 iterations).
+    #[arg(long, default_value_t = 0)]
+    pub persistent: usize,
     /// Write into a folder that already holds files (they may be replaced).
     #[arg(long)]
     pub force: bool,

@@ -36,6 +36,13 @@ pub struct FitConfig {
     /// What the manoeuvring fit does with the quadratic increments `v|v|`, `r|r|`, `w|w|`,
     /// `q|q|` of combined-motion runs (default `report`).
     pub manoeuvring_quadratic: QuadraticTerms,
+    /// Prior probability that a point is an outlier, for the posterior over the choices of
+    /// outliers whose spread the sets' standard errors carry (see `fit::estimate::mixture`;
+    /// default 0.01: realistic campaigns hold about one component value in 80 off) ...
+    pub outlier_rate: f64,
+    /// ... and an outlier's standard deviation in units of the point's own (default 30: the
+    /// outliers dropped in realistic campaigns are 20 to 50 standard deviations off).
+    pub outlier_width: f64,
     /// Whether a total-force (captive-model) fit has a constant offset per lateral
     /// component (Y, K, N; Z, M), as towing-tank data carry from model asymmetry and
     /// mounting (default true). It is reported with its standard error; the simulator never
@@ -108,6 +115,8 @@ impl Default for FitConfig {
             weighting: Weighting::Pooled,
             consistency_alpha: 0.001,
             manoeuvring_quadratic: QuadraticTerms::Report,
+            outlier_rate: 0.01,
+            outlier_width: 30.0,
             captive_offset: true,
             prime_length_m: None,
             rudder_turns_bow: None,

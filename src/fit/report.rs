@@ -50,7 +50,13 @@ pub enum SeriesFlag {
     Inconsistent,
     /// No more points than terms: nothing checks the values.
     Unverifiable,
+    /// Another choice of outliers has a posterior probability of at least 5 %.
+    AmbiguousOutliers,
 }
+
+/// The posterior probability of another choice of outliers from which a series is listed as
+/// ambiguous (the coefficient file records it from 0.001).
+pub const AMBIGUITY_LISTED: f64 = 0.05;
 
 /// The series carrying `flag`, described with their chi2/dof and points.
 pub fn flagged(f: &CoefficientFile, flag: SeriesFlag) -> Vec<String> {
@@ -60,9 +66,13 @@ pub fn flagged(f: &CoefficientFile, flag: SeriesFlag) -> Vec<String> {
             let on = match flag {
                 SeriesFlag::Inconsistent => st.inconsistent,
                 SeriesFlag::Unverifiable => st.unverifiable,
+                SeriesFlag::AmbiguousOutliers => st
+                    .outlier_ambiguity
+                    .as_ref()
+                    .is_some_and(|a| a.probability >= AMBIGUITY_LISTED),
             };
             if on {
-                out.push(format!(
+                let mut line = format!(
                     "rudder {} deg, axis {}, direction {}, {}: chi2/dof {:.2} over {} points",
                     set.set.rudder_deg,
                     set.set.axis,
@@ -70,7 +80,14 @@ pub fn flagged(f: &CoefficientFile, flag: SeriesFlag) -> Vec<String> {
                     FORCE_NAMES[i],
                     st.chi2_dof.unwrap_or(f64::NAN),
                     st.n_points
-                ));
+                );
+                if let (SeriesFlag::AmbiguousOutliers, Some(a)) = (flag, &st.outlier_ambiguity) {
+                    line.push_str(&format!(
+                        "; another choice of outliers has posterior {:.2} (most probable: leaving out nu = {:?} m/s)",
+                        a.probability, a.alternative_drops
+                    ));
+                }
+                out.push(line);
             }
         }
     }
@@ -186,6 +203,7 @@ fn inconsistent_section(f: &CoefficientFile) -> String {
     let mut s = String::new();
     let sections = [
         (SeriesFlag::Inconsistent, "Series inconsistent with the noise model", "Their scatter is improbable under the pooled noise model and their points' own uncertainties; their standard errors are scaled by their own residual scale sqrt(chi2/dof)."),
+        (SeriesFlag::AmbiguousOutliers, "Series whose outliers are ambiguous", "Another choice of outliers is not ruled out (posterior probability at least 0.05 under a contaminated normal, `[fit] outlier_rate` and `outlier_width`; each point it leaves out fails the outlier test against the others): the spread of the coefficients those choices give is in the standard errors. Two outliers among a series' five points can outvote the other three; a run at the set's speeds again settles it."),
         (SeriesFlag::Unverifiable, "Unverifiable series", "No more points than terms (runs excluded or missing): neither an outlier test nor a consistency test was possible, so nothing checks these values. Add runs at the set's missing speeds."),
     ];
     for (flag, title, why) in sections {
@@ -245,6 +263,16 @@ fn flags(st: &hydrosim::coefficients::TermStats) -> String {
     }
     if st.unverifiable {
         flags.push("UNVERIFIABLE: no more points than terms".into());
+    }
+    if let Some(a) = st
+        .outlier_ambiguity
+        .as_ref()
+        .filter(|a| a.probability >= AMBIGUITY_LISTED)
+    {
+        flags.push(format!(
+            "AMBIGUOUS outliers: another choice has posterior {:.2}, in the standard errors",
+            a.probability
+        ));
     }
     flags.join("; ")
 }

@@ -6,9 +6,10 @@
 use super::config::FitConfig;
 use super::estimate::inference::Verdict;
 use super::estimate::loo::{self, KnownModel};
+use super::estimate::mixture::{self, OutlierPrior};
 use super::estimate::{self, constraints, Estimate, PointCovariance};
 use super::noise::{KnownNoise, Residual};
-use hydrosim::coefficients::{DroppedPoint, TermStats};
+use hydrosim::coefficients::{DroppedPoint, OutlierAmbiguity, TermStats};
 
 /// What a series' term is, which decides how it is fitted.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -210,6 +211,9 @@ pub fn fit_series_weighted(
     }
     let v = verdict(&fit, &unconstrained, cfg);
     fill_statistics(&mut stats, &ay, &fit, &v, &free);
+    if noise.is_some() {
+        add_ambiguity(&mut stats, &series, &active, known, cfg);
+    }
     let residuals = (0..ay.len())
         .map(|k| Residual {
             fitted: ay[k] - fit.resid[k],
@@ -225,6 +229,35 @@ pub fn fit_series_weighted(
         stats,
         residuals,
     }
+}
+
+/// The spread that other choices of outliers give (`estimate::mixture`) added to the
+/// standard errors and recorded, when their posterior probability is at least 0.001.
+fn add_ambiguity(
+    stats: &mut TermStats,
+    series: &SetSeries,
+    active: &[usize],
+    known: Option<KnownModel>,
+    cfg: &FitConfig,
+) {
+    let prior = OutlierPrior {
+        rate: cfg.outlier_rate,
+        width: cfg.outlier_width,
+    };
+    let Some(a) = mixture::ambiguity(series, active, 2, prior, known, cfg) else {
+        return;
+    };
+    if a.probability < 1e-3 {
+        return;
+    }
+    for k in 0..2 {
+        stats.std_error[k] = (stats.std_error[k].powi(2) + a.extra[k][k]).sqrt();
+    }
+    stats.cov_lq += a.extra[0][1];
+    stats.outlier_ambiguity = Some(OutlierAmbiguity {
+        probability: a.probability,
+        alternative_drops: a.alternative.iter().map(|&i| series.nu[i]).collect(),
+    });
 }
 
 /// The engine's tests of `fit` with the uncertainty of `unconstrained`.

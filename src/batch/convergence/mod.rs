@@ -20,9 +20,11 @@
 //! (least-squares slope over its standard error, autocorrelation-corrected). The standard
 //! uncertainty of the value is the three uncertainty parts in quadrature.
 
+mod oscillation;
 mod transient;
 mod uncertainty;
 
+pub use oscillation::{oscillation_fit, without_oscillation, Oscillation};
 use serde::{Deserialize, Serialize};
 pub use transient::{decay_fit, residual_transient, trend, Decay};
 pub use uncertainty::{
@@ -211,20 +213,35 @@ pub fn window_stats(
 }
 
 /// The statistics of one window `(xs, ys)` that starts at sample `start` of its history.
+///
+/// When the batch means see the window as correlated (their standard error more than twice
+/// the white-noise value) and it holds an oscillation ([`oscillation_fit`]), the mean, its
+/// standard error, the transient and the trend are those of the window without the
+/// oscillation; the spread and the half-range stay the window's own.
 fn stats_of(xs: &[f64], ys: &[f64], start: usize) -> WindowStats {
     let n = ys.len();
     let nf = n as f64;
-    let mean = ys.iter().sum::<f64>() / nf;
+    let raw_mean = ys.iter().sum::<f64>() / nf;
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     let mut ss = 0.0;
     for &v in ys {
         lo = lo.min(v);
         hi = hi.max(v);
-        ss += (v - mean) * (v - mean);
+        ss += (v - raw_mean) * (v - raw_mean);
     }
     let std = if n > 1 { (ss / (nf - 1.0)).sqrt() } else { 0.0 };
-    let (drift, trend_t) = trend(xs, ys);
-    let se_mean = standard_error_of_mean(ys, std);
+    let mut se_mean = standard_error_of_mean(ys, std);
+    let mut rest = None;
+    if se_mean > 2.0 * std / nf.sqrt() {
+        if let Some(osc) = oscillation_fit(xs, ys) {
+            let (r, se) = without_oscillation(xs, ys, &osc);
+            se_mean = se;
+            rest = Some(r);
+        }
+    }
+    let ys_steady = rest.as_deref().unwrap_or(ys);
+    let mean = ys_steady.iter().sum::<f64>() / nf;
+    let (drift, trend_t) = trend(xs, ys_steady);
     let n_eff = if se_mean > 0.0 {
         (std * std / (se_mean * se_mean)).clamp(1.0, nf)
     } else {
@@ -237,7 +254,7 @@ fn stats_of(xs: &[f64], ys: &[f64], start: usize) -> WindowStats {
     } else {
         0.0
     };
-    let transient = residual_transient(xs, ys, mean).max(visible_trend);
+    let transient = residual_transient(xs, ys_steady, mean).max(visible_trend);
     let precision = print_precision(ys);
     let uncertainty = (se_mean * se_mean + transient * transient + precision * precision).sqrt();
     WindowStats {

@@ -314,21 +314,7 @@ fn unmasked(
     }
     let mut drops = Vec::new();
     for d in (0..n).filter(|i| !kept.contains(i)) {
-        let mut with = kept.clone();
-        with.push(d);
-        with.sort_unstable();
-        let a = with.iter().position(|&i| i == d)?;
-        let est = series.fit(&with)?;
-        let left = est.leave_out(a)?;
-        let x = est.row(a);
-        let fitted = left.predict(x);
-        let prediction = series.offset(d) + fitted;
-        let deviation = est.value(a) - fitted;
-        let variance = series.own_variance(d, prediction)
-            + est.cov.shared_variance(a)
-            + quadratic_form(&left.xtvx_inv, x);
-        let t = standardised(deviation, variance);
-        let mut dropped = tested_drop((d, t, deviation, prediction), n, terms, known, cfg)?;
+        let mut dropped = drop_test(series, &kept, d, terms, known, cfg)?;
         dropped.reason.push_str(&format!(
             "; the best-fitting {} of the {n} points",
             kept.len()
@@ -338,8 +324,41 @@ fn unmasked(
     Some((kept, drops))
 }
 
+/// The outlier test of point `d` against the fit of the points `kept` (sorted, without
+/// `d`): its drop when it fails, `None` when it passes or cannot be tested.
+pub(super) fn drop_test(
+    series: &impl Series,
+    kept: &[usize],
+    d: usize,
+    terms: usize,
+    known: Option<KnownModel>,
+    cfg: &FitConfig,
+) -> Option<Dropped> {
+    let mut with = kept.to_vec();
+    with.push(d);
+    with.sort_unstable();
+    let a = with.iter().position(|&i| i == d)?;
+    let est = series.fit(&with)?;
+    let left = est.leave_out(a)?;
+    let x = est.row(a);
+    let fitted = left.predict(x);
+    let prediction = series.offset(d) + fitted;
+    let deviation = est.value(a) - fitted;
+    let variance = series.own_variance(d, prediction)
+        + est.cov.shared_variance(a)
+        + quadratic_form(&left.xtvx_inv, x);
+    let t = standardised(deviation, variance);
+    tested_drop(
+        (d, t, deviation, prediction),
+        series.len(),
+        terms,
+        known,
+        cfg,
+    )
+}
+
 /// Call `f` with every increasing choice of `out.len()` indices of `0..n`.
-fn combinations(
+pub(super) fn combinations(
     n: usize,
     k: usize,
     from: usize,

@@ -23,6 +23,7 @@
 pub mod constraints;
 pub mod inference;
 pub mod loo;
+pub mod mixture;
 
 use faer::prelude::*;
 use faer::Mat;
