@@ -212,7 +212,7 @@ pub fn fit_series_weighted(
     let v = verdict(&fit, &unconstrained, cfg);
     fill_statistics(&mut stats, &ay, &fit, &v, &free);
     if noise.is_some() {
-        add_ambiguity(&mut stats, &series, &active, known, cfg);
+        add_ambiguity(&mut stats, &series, &active, &unconstrained, known, cfg);
     }
     let residuals = (0..ay.len())
         .map(|k| Residual {
@@ -233,13 +233,22 @@ pub fn fit_series_weighted(
 
 /// The spread that other choices of outliers give (`estimate::mixture`) added to the
 /// standard errors and recorded, when their posterior probability is at least 0.001.
+///
+/// Other choices can matter only where the test dropped a point or the kept points (fit
+/// `kept`) scatter beyond the model (p < 0.01): elsewhere every choice that drops a point
+/// fails the admissibility rule or weighs nothing, and enumerating them costs 30 fits.
 fn add_ambiguity(
     stats: &mut TermStats,
     series: &SetSeries,
     active: &[usize],
+    kept: &Estimate,
     known: Option<KnownModel>,
     cfg: &FitConfig,
 ) {
+    let suspicious = kept.dof > 0 && crate::stats::chi2_upper_p(kept.chi2, kept.dof as f64) < 0.01;
+    if stats.dropped.is_empty() && !suspicious {
+        return;
+    }
     let prior = OutlierPrior {
         rate: cfg.outlier_rate,
         width: cfg.outlier_width,

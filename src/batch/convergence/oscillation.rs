@@ -56,10 +56,35 @@ struct Fit {
     inv: [[f64; 3]; 3],
 }
 
-/// The columns `e cos w t`, `e sin w t` at the window's samples.
+/// The columns `e cos w t`, `e sin w t` at the window's samples. Evenly spaced samples (the
+/// usual case) are rotated and damped by one complex factor per step instead of a sine, a
+/// cosine and an exponential per sample (the rounding this accumulates over 10^6 steps is
+/// about 1e-10).
 fn columns(xs: &[f64], omega: f64, tau: f64) -> (Vec<f64>, Vec<f64>) {
     let x0 = xs[0];
     let rate = if tau.is_finite() { 1.0 / tau } else { 0.0 };
+    let n = xs.len();
+    let dx = if n > 1 {
+        (xs[n - 1] - x0) / (n - 1) as f64
+    } else {
+        0.0
+    };
+    let even = xs
+        .iter()
+        .enumerate()
+        .all(|(k, &x)| (x - x0 - k as f64 * dx).abs() <= 1e-9 * dx.abs().max(1.0));
+    if even {
+        let damp = (-dx * rate).exp();
+        let (sd, cd) = (omega * dx).sin_cos();
+        let (mut c, mut s) = (1.0, 0.0);
+        let mut out = (Vec::with_capacity(n), Vec::with_capacity(n));
+        for _ in 0..n {
+            out.0.push(c);
+            out.1.push(s);
+            (c, s) = (damp * (c * cd - s * sd), damp * (s * cd + c * sd));
+        }
+        return out;
+    }
     xs.iter()
         .map(|&x| {
             let t = x - x0;
