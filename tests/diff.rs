@@ -70,8 +70,11 @@ fn trial(seed: u64) -> (usize, Vec<String>, Vec<String>) {
     (hit, missed, false_flags)
 }
 
+/// 50 pairs (seeds 2000-2049; 54 s in release on 2 cores). Before the fits weighed the
+/// choices of outliers and fitted oscillating windows (f51ce7e), 11 of 50 pairs flagged an
+/// unchanged term, 5 of them from a gross error of one fit (|z| 12 to 32 against the truth);
+/// now 5 of 50 (|z| 3.8 to 4.9), within the family-wise level.
 #[test]
-#[ignore = "fails today: 11 of 50 pairs flag an unchanged term, 6 of them from a gross error of one fit (|z| 6 to 38 against the truth: a series with two outliers, and low-speed outliers next to oscillating runs whose uncertainty is 5 times their error); run with --ignored once the fits are calibrated on seeds 2000-2049 too (37 s in release)"]
 fn diff_flags_exactly_the_terms_whose_truth_changed_over_fifty_pairs_of_campaigns() {
     let seeds: Vec<u64> = (2000..2050).collect();
     let results: Vec<(usize, Vec<String>, Vec<String>)> = std::thread::scope(|scope| {
