@@ -158,8 +158,8 @@ struct Campaign {
     steady_excluded: usize,
 }
 
-fn campaign(seed: u64) -> Campaign {
-    let (_dir, b, truth) = realistic(&SynthOptions::realistic(seed));
+fn campaign(opts: &SynthOptions) -> Campaign {
+    let (_dir, b, truth) = realistic(opts);
     let (f, _) = fit::fit_batch(&b).unwrap();
     let z = agreement(&f, &truth).z_own;
     let zero_se = f
@@ -191,19 +191,19 @@ fn campaign(seed: u64) -> Campaign {
     c
 }
 
-#[test]
-fn fifty_realistic_campaigns_from_one_truth_leave_out_only_drifting_runs_and_stay_calibrated() {
-    // Fifty independent seeds of the realistic campaign (restarts, oscillations that do not
-    // decay within the run, drifting runs, outliers): a failure in one batch of thirty
-    // hides in three. Over all their fitted terms against the truth: within 2 standard
-    // errors at least 93 %, the largest |z| under 5.5, no standard error of 0; only runs
-    // that drift are left out (a force report printed once cannot show its drift).
+/// The campaigns `make(seed)` for seeds 1000-1049, two threads.
+fn fifty(make: fn(u64) -> SynthOptions) -> (Vec<u64>, Vec<Campaign>) {
     let seeds: Vec<u64> = (1000..1050).collect();
-    let results: Vec<Campaign> = std::thread::scope(|scope| {
+    let results = std::thread::scope(|scope| {
         let handles: Vec<_> = seeds
             .chunks(25)
             .map(|chunk| {
-                scope.spawn(move || chunk.iter().map(|&s| campaign(s)).collect::<Vec<_>>())
+                scope.spawn(move || {
+                    chunk
+                        .iter()
+                        .map(|&s| campaign(&make(s)))
+                        .collect::<Vec<_>>()
+                })
             })
             .collect();
         handles
@@ -211,6 +211,13 @@ fn fifty_realistic_campaigns_from_one_truth_leave_out_only_drifting_runs_and_sta
             .flat_map(|h| h.join().unwrap())
             .collect()
     });
+    (seeds, results)
+}
+
+/// Over all the campaigns' fitted terms against the truth: within 2 standard errors at
+/// least 93 %, the largest |z| under 5.5, no standard error of 0; at most one run that does
+/// not drift left out per campaign, and no drifting run used unless it is a single print.
+fn assert_fifty_calibrated(what: &str, seeds: &[u64], results: &[Campaign]) {
     let z: Vec<f64> = results.iter().flat_map(|c| c.z.iter().copied()).collect();
     let n = z.len() as f64;
     let within2 = z.iter().filter(|v| **v <= 2.0).count() as f64 / n;
@@ -219,25 +226,60 @@ fn fifty_realistic_campaigns_from_one_truth_leave_out_only_drifting_runs_and_sta
     let drifting_excluded: usize = results.iter().map(|c| c.drifting_excluded).sum();
     let steady_excluded: Vec<usize> = results.iter().map(|c| c.steady_excluded).collect();
     eprintln!(
-        "50 campaigns: {} terms, within 2 se {within2:.4}, largest |z| {max:.2}, se of 0: {zero_se}; drifting runs left out {drifting_excluded}, runs that do not drift left out per campaign {steady_excluded:?}",
+        "{what}: {} terms, within 2 se {within2:.4}, largest |z| {max:.2}, se of 0: {zero_se}; drifting runs left out {drifting_excluded}, runs that do not drift left out per campaign {steady_excluded:?}",
         z.len()
     );
-    assert!(within2 >= 0.93, "within 2 se {within2}");
-    assert!(max < 5.5, "largest |z| {max}");
-    assert_eq!(zero_se, 0);
-    for (seed, c) in seeds.iter().zip(&results) {
+    assert!(within2 >= 0.93, "{what}: within 2 se {within2}");
+    assert!(max < 5.5, "{what}: largest |z| {max}");
+    assert_eq!(zero_se, 0, "{what}");
+    for (seed, c) in seeds.iter().zip(results) {
         assert!(
             c.steady_excluded <= 1,
-            "seed {seed}: {} runs that do not drift left out",
+            "{what}, seed {seed}: {} runs that do not drift left out",
             c.steady_excluded
         );
         for r in &c.drifting_used {
-            assert!(r.ends_with("(unchecked)"), "seed {seed}: drifting {r} used");
+            assert!(
+                r.ends_with("(unchecked)"),
+                "{what}, seed {seed}: drifting {r} used"
+            );
         }
     }
+}
+
+#[test]
+fn fifty_realistic_campaigns_from_one_truth_leave_out_only_drifting_runs_and_stay_calibrated() {
+    // Fifty independent seeds of the realistic campaign (runs stopped while their start-up
+    // oscillation is still visible, drifting runs, outliers): a failure in one batch of
+    // thirty hides in three.
+    let (seeds, results) = fifty(SynthOptions::realistic);
+    assert_fifty_calibrated("50 campaigns", &seeds, &results);
+    let drifting_excluded: usize = results.iter().map(|c| c.drifting_excluded).sum();
     assert!(
         drifting_excluded >= 95,
         "{drifting_excluded} of 100 drifting runs left out"
+    );
+}
+
+/// The same fifty campaigns with every fourth run a force report printed once (the most
+/// common export): at most one run that does not drift is left out per campaign (at least
+/// 117 of the 118 used, where the criterion asks 110), and the terms stay calibrated.
+/// Before the oscillations were fitted and the outlier choices weighed, the largest |z| was
+/// 16 and 5 terms were beyond 5.5.
+#[test]
+fn fifty_campaigns_with_single_prints_use_their_runs_and_stay_calibrated() {
+    fn make(seed: u64) -> SynthOptions {
+        let mut o = SynthOptions::realistic(seed);
+        if let Some(r) = o.realism.as_mut() {
+            r.single_print_every = 4;
+        }
+        o
+    }
+    let (seeds, results) = fifty(make);
+    assert_fifty_calibrated(
+        "50 campaigns, every fourth run a single print",
+        &seeds,
+        &results,
     );
 }
 
