@@ -99,6 +99,20 @@ pub struct DerivativeFit {
     /// The optional terms tested.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub tested: Vec<TermTest>,
+    /// The posterior probability, under a contaminated normal, that another choice of
+    /// outliers than the one made is right, and the runs that choice leaves out; its spread
+    /// is in the base terms' covariance. Absent when below 0.001.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub outlier_ambiguity: Option<RunAmbiguity>,
+}
+
+/// Another choice of a component's outlying runs that the data do not rule out.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunAmbiguity {
+    /// Posterior probability that a choice other than the one made is right.
+    pub probability: f64,
+    /// The runs (manifest names) the most probable other choice leaves out.
+    pub alternative_runs: Vec<String>,
 }
 
 impl DerivativeFit {

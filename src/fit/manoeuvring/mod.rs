@@ -36,10 +36,11 @@ use super::config::QuadraticTerms;
 use crate::batch::Batch;
 use crate::fit::estimate::inference::{nested_p, verdict};
 use crate::fit::estimate::loo::{self, KnownModel};
+use crate::fit::estimate::mixture::{self, Ambiguity, OutlierPrior};
 use crate::fit::estimate::Estimate;
 use hydrosim::coefficients::manoeuvring::{
     DerivativeFit, DroppedRun, Manoeuvring, ManoeuvringPoint, ModelForm, Plane, PlaneFit,
-    Regressor, TermTest,
+    Regressor, RunAmbiguity, TermTest,
 };
 use hydrosim::coefficients::CoefficientFile;
 use hydrosim::frame::ForceComponent;
@@ -87,19 +88,13 @@ fn fit_component(
         ctx,
         terms: &base,
     };
-    let (active, drops) = loo::reject(&tested_on, ctx.cfg, known, base.len());
-    let dropped = drops
-        .into_iter()
-        .map(|d| DroppedRun {
-            run: points[d.index].record.run.clone(),
-            value: points[d.index].record.tau[i],
-            prediction: d.prediction,
-            t: d.t,
-            reason: d.reason,
-        })
-        .collect();
+    let (active, dropped, ambiguity) = outliers(&tested_on, points, i, known);
+    let n_base = base.len();
     let (terms, g, tested) = optional_terms(ctx, &series, &active, plane, base, present)?;
-    let v = verdict(&g, &g, ctx.cfg.consistency_alpha, ctx.cfg.noise_alpha);
+    let mut v = verdict(&g, &g, ctx.cfg.consistency_alpha, ctx.cfg.noise_alpha);
+    if let Some((a, _)) = &ambiguity {
+        widen(&mut v.covariance, &mut v.std_error, &a.extra, n_base);
+    }
     Some(DerivativeFit {
         component: c,
         std_error: v.std_error,
@@ -115,7 +110,67 @@ fn fit_component(
         rmse: (g.resid.iter().map(|r| r * r).sum::<f64>() / g.resid.len() as f64).sqrt(),
         dropped,
         tested,
+        outlier_ambiguity: ambiguity.map(|a| a.1),
     })
+}
+
+/// The runs the outlier test keeps and drops (component index `i`), and where it dropped
+/// one, the other choices of outliers ([`mixture::ambiguity`]) when their posterior is at
+/// least 0.001.
+fn outliers(
+    tested_on: &Tested,
+    points: &[&Point],
+    i: usize,
+    known: Option<KnownModel>,
+) -> (
+    Vec<usize>,
+    Vec<DroppedRun>,
+    Option<(Ambiguity, RunAmbiguity)>,
+) {
+    let (cfg, terms) = (tested_on.ctx.cfg, tested_on.terms.len());
+    let (active, drops) = loo::reject(tested_on, cfg, known, terms);
+    let ambiguity = (known.is_some() && !drops.is_empty())
+        .then(|| mixture::ambiguity(tested_on, &active, terms, prior(cfg), known, cfg))
+        .flatten()
+        .filter(|a| a.probability >= 1e-3)
+        .map(|a| {
+            let runs = a.alternative.iter().map(|&k| points[k].record.run.clone());
+            let record = RunAmbiguity {
+                probability: a.probability,
+                alternative_runs: runs.collect(),
+            };
+            (a, record)
+        });
+    let dropped = drops
+        .into_iter()
+        .map(|d| DroppedRun {
+            run: points[d.index].record.run.clone(),
+            value: points[d.index].record.tau[i],
+            prediction: d.prediction,
+            t: d.t,
+            reason: d.reason,
+        })
+        .collect();
+    (active, dropped, ambiguity)
+}
+
+/// The contaminated-normal prior of the fit's `[fit]` settings.
+fn prior(cfg: &crate::fit::config::FitConfig) -> OutlierPrior {
+    OutlierPrior {
+        rate: cfg.outlier_rate,
+        width: cfg.outlier_width,
+    }
+}
+
+/// Add `extra` (the spread of the other choices of outliers, over the first `n` terms: the
+/// base terms, which the optional ones follow) to a fit's covariance and standard errors.
+fn widen(cov: &mut [Vec<f64>], se: &mut [f64], extra: &[Vec<f64>], n: usize) {
+    for a in 0..n.min(cov.len()) {
+        for b in 0..n.min(cov.len()) {
+            cov[a][b] += extra[a][b];
+        }
+        se[a] = cov[a][a].max(0.0).sqrt();
+    }
 }
 
 /// The fit of the `active` points on the base terms and the plane's optional terms, each
