@@ -276,6 +276,7 @@ fn stats_of(xs: &[f64], ys: &[f64], start: usize) -> WindowStats {
 
 #[cfg(test)]
 mod tests {
+    use super::uncertainty::normals;
     use super::*;
 
     #[test]
@@ -317,23 +318,6 @@ mod tests {
         assert!((p - 1e-7 / 12f64.sqrt()).abs() < 1e-22, "{p}");
         // Full-precision prints: at the level of f64 rounding.
         assert!(print_precision(&[0.1 + 0.2, 0.7]) < 1e-16);
-    }
-
-    /// A deterministic normal generator (xorshift64* and Box-Muller).
-    fn normals(seed: u64, n: usize) -> Vec<f64> {
-        let mut s = seed;
-        let mut u = || {
-            s ^= s >> 12;
-            s ^= s << 25;
-            s ^= s >> 27;
-            ((s.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-        };
-        (0..n)
-            .map(|_| {
-                let (a, b) = (u(), u());
-                (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
-            })
-            .collect()
     }
 
     /// White noise: n_eff is about n. AR(1) with phi: n_eff about n (1 - phi) / (1 + phi),

@@ -299,35 +299,19 @@ pub fn without_oscillation(xs: &[f64], ys: &[f64], osc: &Oscillation) -> (Vec<f6
 
 #[cfg(test)]
 mod tests {
+    use super::super::uncertainty::normals;
     use super::*;
-
-    /// A deterministic normal generator (xorshift64* and Box-Muller).
-    fn normals(seed: u64, n: usize) -> Vec<f64> {
-        let mut s = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
-        let mut u = || {
-            s ^= s >> 12;
-            s ^= s << 25;
-            s ^= s >> 27;
-            ((s.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-        };
-        (0..n)
-            .map(|_| {
-                let (a, b) = (u(), u());
-                (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
-            })
-            .collect()
-    }
 
     /// 200 decaying oscillations (periods 20 to 60, random phase) in white noise: the mean
     /// without the oscillation is within its uncertainty as often as a normal error is
-    /// (rms of error / uncertainty 0.97; 0.8 to 1.25 allowed), and that uncertainty is far below the batch
+    /// (rms of error / uncertainty 0.92; 0.8 to 1.25 allowed), and that uncertainty is far below (about 150 times) the batch
     /// means' of the raw window.
     #[test]
     fn decaying_oscillations_are_found_and_their_means_calibrated() {
         let n = 400;
         let x: Vec<f64> = (401..=800).map(f64::from).collect();
         let (mut z2, mut found, mut gain) = (0.0, 0, 0.0);
-        for seed in 0..200u64 {
+        for seed in 1..=200u64 {
             let e = normals(seed, n + 2);
             let period = 20.0 + 40.0 * (0.5 + 0.5 * e[n]).clamp(0.0, 1.0);
             let phase = 3.0 * e[n + 1];
