@@ -21,6 +21,7 @@ pub mod fit;
 pub mod fluent;
 pub mod io;
 pub mod manoeuvres;
+pub mod progress;
 pub mod report;
 pub mod session;
 pub mod simulate;

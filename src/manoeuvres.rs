@@ -113,7 +113,9 @@ pub fn run_with(
         }
     );
     let mut rows = Vec::new();
-    for (man, run_s) in standard_set() {
+    let set = standard_set();
+    let bar = crate::progress::Progress::new("manoeuvres", set.len(), "manoeuvres");
+    for (man, run_s) in set {
         let s = man.scenario(b, APPROACH_S, run_s);
         let model = inputs.model(&s, base)?;
         let tr = crate::simulate::run(base, &s, &model)?;
@@ -148,7 +150,9 @@ pub fn run_with(
             );
         }
         rows.push((man, tr));
+        bar.tick();
     }
+    bar.finish();
     write_tables(&mut md, &rows, rudder_sign);
     crate::io::write_atomic(&out.join("manoeuvres.md"), md.as_bytes())?;
     Ok(md)

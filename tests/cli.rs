@@ -424,3 +424,50 @@ fn the_fit_checks_a_declared_rudder_sign_against_the_data_and_says_so() {
         assert!(text.contains(expected), "{declared}: {text}");
     }
 }
+
+/// Progress bars: under a pseudo-terminal (util-linux `script`) `ingest` draws one on stderr
+/// with the runs done and left, the rate and the time to go; redirected, or with `--quiet`,
+/// there is none. Skipped (printed) where `script` is absent.
+#[test]
+fn progress_bars_appear_on_a_terminal_and_never_in_redirected_output() {
+    if Command::new("script").arg("--version").output().is_err() {
+        eprintln!("SKIPPED: no `script` to make a pseudo-terminal");
+        return;
+    }
+    let out = tempfile::tempdir().unwrap();
+    let csv = out.path().join("samples.csv");
+    let example = root().join("cfd_results/example");
+    let line = |quiet: &str| {
+        format!(
+            "{} {quiet} ingest {} -o {}",
+            env!("CARGO_BIN_EXE_hydrofit"),
+            example.display(),
+            csv.display()
+        )
+    };
+    let on_tty = |quiet: &str| {
+        let o = Command::new("script")
+            .args(["-qec", &line(quiet), "/dev/null"])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    };
+    let shown = on_tty("");
+    assert!(
+        shown.contains("ingest [") && shown.contains("/120 runs") && shown.contains("to go"),
+        "no bar on a terminal: {shown}"
+    );
+    assert!(shown.contains("120 runs read"), "{shown}");
+    let quiet = on_tty("--quiet");
+    assert!(!quiet.contains("ingest ["), "a bar with --quiet: {quiet}");
+    let o = hydrofit()
+        .args(["ingest", example.to_str().unwrap(), "-o"])
+        .arg(&csv)
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    for text in [&o.stdout, &o.stderr] {
+        assert!(!String::from_utf8_lossy(text).contains("ingest ["));
+    }
+}

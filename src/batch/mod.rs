@@ -129,10 +129,16 @@ pub fn load_with(dir: &Path, allow_partial: bool) -> Result<Batch> {
     };
     // The trend test's critical value (normal, two-sided), once for the batch.
     let z_trend = crate::stats::t_critical(config.convergence.trend_alpha, 1e6);
+    let bar = crate::progress::Progress::new("ingest", cases.len(), "runs");
     let samples = cases
         .into_iter()
-        .map(|c| extract::extract(dir, c, &config, &frame, &mut index, z_trend))
+        .map(|c| {
+            let s = extract::extract(dir, c, &config, &frame, &mut index, z_trend);
+            bar.tick();
+            s
+        })
         .collect::<Result<Vec<_>>>()?;
+    bar.finish();
     Ok(Batch {
         dir: dir.to_path_buf(),
         config,

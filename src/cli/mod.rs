@@ -27,6 +27,9 @@ use std::process::ExitCode;
 #[derive(Debug, Parser)]
 #[command(author, version, about)]
 pub struct Cli {
+    /// No progress bars (they are drawn on stderr only when it is a terminal).
+    #[arg(long, global = true)]
+    pub quiet: bool,
     /// The command to run.
     #[command(subcommand)]
     pub command: Command,
@@ -108,6 +111,7 @@ pub fn run(cli: Cli) -> ExitCode {
     // Every command but `run` is all or nothing: its outputs are renamed into place only when
     // it succeeds. `run` is a sequence of jobs, each atomic, whose later steps read what the
     // earlier ones wrote. Every command refuses to write over what it reads.
+    crate::progress::set_quiet(cli.quiet);
     let defer = !matches!(cli.command, Command::Run(_));
     match crate::io::guarded(defer, || cli.command.run()) {
         Ok(()) => ExitCode::SUCCESS,
