@@ -68,13 +68,16 @@ pub fn alternate(
 ) -> Option<NoiseModel> {
     let mut residuals = first;
     let mut used: Option<NoiseModel> = None;
+    let bar = crate::progress::Progress::new("fit", 6, "rounds");
     for _ in 0..6 {
         let Some(m) = estimate_noise(&residuals, floor_min, used.as_ref()) else {
             break;
         };
         residuals = refit(&m);
         used = Some(m);
+        bar.tick();
     }
+    bar.finish();
     used
 }
 
