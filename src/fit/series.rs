@@ -249,11 +249,7 @@ fn add_ambiguity(
     if stats.dropped.is_empty() && !suspicious {
         return;
     }
-    let prior = OutlierPrior {
-        rate: cfg.outlier_rate,
-        width: cfg.outlier_width,
-    };
-    let Some(a) = mixture::ambiguity(series, active, 2, prior, known, cfg) else {
+    let Some(a) = mixture::ambiguity(series, active, 2, OutlierPrior::of(cfg), known, cfg) else {
         return;
     };
     if a.probability < 1e-3 {

@@ -40,10 +40,16 @@ pub struct Ambiguity {
     pub extra: Vec<Vec<f64>>,
     /// The points the most probable other choice leaves out (indices into the series).
     pub alternative: Vec<usize>,
-    /// That choice's posterior probability.
-    pub alternative_probability: f64,
-    /// The kept choice's posterior probability.
-    pub kept_probability: f64,
+}
+
+impl OutlierPrior {
+    /// The prior of the fit's `[fit] outlier_rate` and `outlier_width`.
+    pub fn of(cfg: &FitConfig) -> Self {
+        OutlierPrior {
+            rate: cfg.outlier_rate,
+            width: cfg.outlier_width,
+        }
+    }
 }
 
 /// The most fits [`ambiguity`] makes.
@@ -119,12 +125,11 @@ fn posterior(choices: &[Choice], kept: &[usize], n: usize, beta: &[f64]) -> Opti
     let total: f64 = choices.iter().map(|c| (c.0 - top).exp()).sum();
     let p = beta.len();
     let mut extra = vec![vec![0.0; p]; p];
-    let (mut probability, mut kept_probability) = (0.0, 0.0);
+    let mut probability = 0.0;
     let mut best_other: Option<(f64, &Vec<usize>)> = None;
     for (lw, b, drop) in choices {
         let w = (lw - top).exp() / total;
         if drop.len() == n - kept.len() && drop.iter().all(|i| !kept.contains(i)) {
-            kept_probability = w;
             continue;
         }
         probability += w;
@@ -141,8 +146,6 @@ fn posterior(choices: &[Choice], kept: &[usize], n: usize, beta: &[f64]) -> Opti
         probability,
         extra,
         alternative: best_other.map(|b| b.1.clone()).unwrap_or_default(),
-        alternative_probability: best_other.map_or(0.0, |b| b.0),
-        kept_probability,
     })
 }
 

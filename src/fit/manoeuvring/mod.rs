@@ -130,7 +130,7 @@ fn outliers(
     let (cfg, terms) = (tested_on.ctx.cfg, tested_on.terms.len());
     let (active, drops) = loo::reject(tested_on, cfg, known, terms);
     let ambiguity = (known.is_some() && !drops.is_empty())
-        .then(|| mixture::ambiguity(tested_on, &active, terms, prior(cfg), known, cfg))
+        .then(|| mixture::ambiguity(tested_on, &active, terms, OutlierPrior::of(cfg), known, cfg))
         .flatten()
         .filter(|a| a.probability >= 1e-3)
         .map(|a| {
@@ -152,14 +152,6 @@ fn outliers(
         })
         .collect();
     (active, dropped, ambiguity)
-}
-
-/// The contaminated-normal prior of the fit's `[fit]` settings.
-fn prior(cfg: &crate::fit::config::FitConfig) -> OutlierPrior {
-    OutlierPrior {
-        rate: cfg.outlier_rate,
-        width: cfg.outlier_width,
-    }
 }
 
 /// Add `extra` (the spread of the other choices of outliers, over the first `n` terms: the
