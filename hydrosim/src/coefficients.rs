@@ -389,10 +389,16 @@ impl CoefficientFile {
             axis,
             direction: dir,
         };
-        let angles = self.rudder_angles();
-        let (Some(&lo), Some(&hi)) = (angles.first(), angles.last()) else {
+        // The measured range and the neighbours of the angle by one scan of the sets (the
+        // simulator calls this three times per derivative: no sorting, no allocation).
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for s in &self.sets {
+            lo = lo.min(s.set.rudder_deg);
+            hi = hi.max(s.set.rudder_deg);
+        }
+        if self.sets.is_empty() {
             return Err(missing);
-        };
+        }
         let within = |d: f64, tol: f64| d >= lo - tol && d <= hi + tol;
         let inside = |d: f64| within(d, 1e-12);
         if !inside(rudder_deg) && within(-rudder_deg, RANGE_EDGE_DEG) {
@@ -412,12 +418,19 @@ impl CoefficientFile {
             return Err(missing);
         }
         let at = rudder_deg.clamp(lo, hi);
-        let k = angles.partition_point(|&a| a < at - 1e-12);
-        let a1 = angles[k.min(angles.len() - 1)];
-        if (a1 - at).abs() <= 1e-12 || k == 0 {
+        // a1: the smallest angle >= at - 1e-12; a0: the largest angle below it.
+        let (mut a0, mut a1) = (f64::NEG_INFINITY, f64::INFINITY);
+        for s in &self.sets {
+            let a = s.set.rudder_deg;
+            if a >= at - 1e-12 {
+                a1 = a1.min(a);
+            } else {
+                a0 = a0.max(a);
+            }
+        }
+        if (a1 - at).abs() <= 1e-12 || a0 == f64::NEG_INFINITY {
             return self.exact(a1, axis, dir).cloned().ok_or(missing);
         }
-        let a0 = angles[k - 1];
         let (s0, s1) = match (self.exact(a0, axis, dir), self.exact(a1, axis, dir)) {
             (Some(a), Some(b)) => (a, b),
             _ => return Err(missing),
