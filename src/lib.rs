@@ -22,11 +22,13 @@ pub mod fluent;
 pub mod io;
 pub mod manoeuvres;
 pub mod progress;
+pub mod random;
 pub mod report;
 pub mod session;
 pub mod simulate;
 pub mod stats;
 pub mod synth;
 pub mod tables;
+pub mod validate;
 
 pub use error::{Error, ErrorKind, Result};

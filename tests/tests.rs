@@ -17,6 +17,8 @@ mod props;
 mod readers;
 mod robust;
 mod tables;
+mod validate;
+mod validate_truth;
 
 use std::path::{Path, PathBuf};
 

@@ -10,6 +10,7 @@ mod layout;
 mod mesh_check;
 mod pipeline;
 mod tools;
+mod validate;
 mod values;
 
 pub use diff::DiffArgs;
@@ -19,6 +20,7 @@ pub use layout::Layout;
 pub use mesh_check::MeshCheckArgs;
 pub use pipeline::{run_table, summary, FitArgs, IngestArgs, RunArgs, REALISTIC_SEED};
 pub use tools::{AddedMassArgs, ManoeuvresArgs, SimulateArgs, SynthArgs};
+pub use validate::ValidateArgs;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -83,6 +85,10 @@ pub enum Command {
     /// and a family-wise flag; sets added and removed, noise model and added mass; Markdown
     /// on stdout (JSON with --json), a PNG with --plots.
     Diff(DiffArgs),
+    /// The report's validation cases as checks with verdicts, the Monte Carlo over the fitted
+    /// covariance and the model-form ranges, sensitivity, and which CFD runs would shrink the
+    /// uncertainty most; writes reports/validation/
+    Validate(ValidateArgs),
 }
 
 impl Command {
@@ -102,6 +108,7 @@ impl Command {
             Command::Synth(a) => a.run(),
             Command::Export(a) => a.run(),
             Command::Diff(a) => a.run(),
+            Command::Validate(a) => a.run(),
         }
     }
 }

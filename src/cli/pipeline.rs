@@ -226,6 +226,30 @@ fn run_all(batch: &Path, layout: &Layout, scenarios: &Path) -> crate::Result<()>
     })?;
     validation_runs(layout, scenarios)?;
     manoeuvre_sets(layout, scenarios, &real)?;
+    validation_page(layout, scenarios)?;
+    Ok(())
+}
+
+/// The validation page: the checks with their verdicts and the Monte Carlo.
+fn validation_page(layout: &Layout, scenarios: &Path) -> crate::Result<()> {
+    // A failed check is a result on
+    // the page (and `hydrofit validate`'s exit code), not a failure of the pipeline.
+    if scenarios.join("surface-rudder0.toml").exists() {
+        let out = layout.reports.join("validation");
+        let v = crate::validate::validate(&crate::validate::Options {
+            coefficients: None,
+            scenarios: scenarios.to_path_buf(),
+            output: out.clone(),
+            monte_carlo: crate::validate::montecarlo::Settings::default(),
+            target: crate::validate::results::Quantity::TacticalDiameter,
+        })?;
+        let pass = v.checks.iter().filter(|c| c.pass).count();
+        println!(
+            "validation: {pass} of {} checks pass: {}",
+            v.checks.len(),
+            out.join("validation.md").display()
+        );
+    }
     Ok(())
 }
 

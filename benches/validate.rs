@@ -1,0 +1,37 @@
+//! Monte Carlo benchmark (plain harness, release build): draws per second of the validation
+//! set (the -10 degree turning circle, the 10/10 zig-zag, the pull-out, dive sequence 1 and
+//! the level float, every source drawn) on 1 and 2 threads. `cargo bench --bench validate`.
+
+use hydrofit::validate::draw::{Perturbation, Source};
+use hydrofit::validate::montecarlo::{self, Settings};
+use hydrofit::validate::results::Bench;
+use std::path::PathBuf;
+use std::time::Instant;
+
+fn main() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let file = hydrofit::simulate::read_coefficients(&root.join("coefficients/example.json"))
+        .expect("the example's coefficient file");
+    let bench = Bench::new(&root.join("hydrosim/scenarios"), &file).expect("the scenarios");
+    let p = Perturbation::new(&file, 1.0);
+    hydrofit::progress::set_quiet(true);
+    for threads in [1, 2] {
+        let draws = 40;
+        let s = Settings {
+            seed: 1,
+            min_draws: draws,
+            max_draws: draws,
+            threads,
+            sources: Source::ALL.to_vec(),
+            rel_tol: 0.01,
+        };
+        let t = Instant::now();
+        let mc = montecarlo::run(&bench, &p, &s);
+        let wall = t.elapsed().as_secs_f64();
+        println!(
+            "{threads} thread(s): {:.1} draws of the validation set per second ({} draws in {wall:.2} s)",
+            mc.outcomes.len() as f64 / wall,
+            mc.outcomes.len()
+        );
+    }
+}

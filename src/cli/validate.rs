@@ -1,0 +1,102 @@
+//! `hydrofit validate`: checks with verdicts, the Monte Carlo over the fitted covariance,
+//! and the sensitivities.
+
+use std::path::PathBuf;
+
+/// Arguments of `hydrofit validate`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ValidateArgs {
+    /// The coefficient file (default: the one the scenarios name).
+    #[arg(long)]
+    pub coefficients: Option<PathBuf>,
+    /// Folder of the validation scenarios.
+    #[arg(long, default_value = "hydrosim/scenarios")]
+    pub scenarios: PathBuf,
+    /// Output folder.
+    #[arg(short, long, default_value = "reports/validation")]
+    pub output: PathBuf,
+    /// Seed of the Monte Carlo.
+    #[arg(long, default_value_t = 2026)]
+    pub seed: u64,
+    /// Draws before the first convergence check (at least 2).
+    #[arg(long, default_value_t = 200)]
+    pub draws: usize,
+    /// The most draws.
+    #[arg(long, default_value_t = 800)]
+    pub max_draws: usize,
+    /// The result to rank candidate CFD runs for.
+    #[arg(long, default_value = "tactical-diameter", value_parser = parse_target)]
+    pub target: crate::validate::results::Quantity,
+    /// Threads (default: the cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+}
+
+/// A result's name as `--target` takes it.
+fn parse_target(s: &str) -> Result<crate::validate::results::Quantity, String> {
+    use crate::validate::results::Quantity;
+    Quantity::from_name(s).ok_or_else(|| {
+        let names: Vec<&str> = Quantity::ALL.iter().map(|q| q.name()).collect();
+        format!("expected one of {}", names.join(", "))
+    })
+}
+
+impl ValidateArgs {
+    /// Run it: the page and plots in `output`; exit 1 when a check fails.
+    pub fn run(self) -> crate::Result<()> {
+        let mut mc = crate::validate::montecarlo::Settings {
+            seed: self.seed,
+            min_draws: self.draws.max(2),
+            max_draws: self.max_draws.max(self.draws.max(2)),
+            ..crate::validate::montecarlo::Settings::default()
+        };
+        if let Some(t) = self.threads {
+            mc.threads = t.max(1);
+        }
+        let v = crate::validate::validate(&crate::validate::Options {
+            coefficients: self.coefficients,
+            scenarios: self.scenarios,
+            output: self.output.clone(),
+            monte_carlo: mc,
+            target: self.target,
+        })?;
+        for n in &v.next_runs {
+            println!(
+                "runs that would shrink the {} most (over {}, sd now {:.4} {}):",
+                n.quantity.name(),
+                n.over,
+                n.sd,
+                n.quantity.unit()
+            );
+            for (i, r) in n.ranked.iter().take(5).enumerate() {
+                println!(
+                    "  {}. {}: sd {:.4}",
+                    i + 1,
+                    r.candidate.describe(),
+                    r.predicted_sd
+                );
+            }
+        }
+        let failed: Vec<&str> = v
+            .checks
+            .iter()
+            .filter(|c| !c.pass)
+            .map(|c| c.name.as_str())
+            .collect();
+        println!(
+            "validation: {} of {} checks pass; page {}",
+            v.checks.len() - failed.len(),
+            v.checks.len(),
+            self.output.join("validation.md").display()
+        );
+        if failed.is_empty() {
+            Ok(())
+        } else {
+            Err(crate::Error::new(
+                self.output.join("validation.md"),
+                None,
+                crate::ErrorKind::CheckFailed(format!("checks failed: {}", failed.join("; "))),
+            ))
+        }
+    }
+}

@@ -1,0 +1,150 @@
+//! The validation page's plots: a dive as depth, vertical speed, tilt and spin against time
+//! with its phases shaded (tilt and spin from the swing-twist decomposition, which does not
+//! jump near the vertical as Euler roll and pitch do); a turning circle with its advance,
+//! transfer and tactical diameter marked; the dive's end depth against the RK4 step.
+
+use super::{bounds, padded, Area, Drawn};
+use crate::error::Result;
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+
+/// A time series `(t, value)`.
+pub type Series = Vec<(f64, f64)>;
+
+/// A shaded phase: start and end time, s, and its name.
+pub type Phase = (f64, f64, String);
+
+fn panel(
+    cell: &Area<'_>,
+    caption: &str,
+    y_label: &str,
+    s: &Series,
+    phases: &[Phase],
+    down: bool,
+) -> Drawn {
+    let (x0, x1) = bounds(s.iter().map(|p| p.0));
+    let (y0, y1) = bounds(s.iter().map(|p| p.1));
+    let yr = padded(y0, y1);
+    let yr = if down { yr.end..yr.start } else { yr };
+    let (ylo, yhi) = (yr.start.min(yr.end), yr.start.max(yr.end));
+    let mut c = ChartBuilder::on(cell)
+        .caption(caption, ("sans-serif", 18))
+        .margin(10)
+        .x_label_area_size(35)
+        .y_label_area_size(60)
+        .build_cartesian_2d(padded(x0, x1), yr)?;
+    c.configure_mesh().x_desc("t [s]").y_desc(y_label).draw()?;
+    let shades = [RGBColor(230, 240, 255), RGBColor(255, 240, 225)];
+    for (k, (a, b, name)) in phases.iter().enumerate() {
+        let col = shades[k % 2];
+        c.draw_series([Rectangle::new([(*a, ylo), (*b, yhi)], col.filled())])?;
+        c.draw_series([Text::new(
+            name.clone(),
+            (*a, if down { ylo } else { yhi }),
+            ("sans-serif", 13),
+        )])?;
+    }
+    c.draw_series(LineSeries::new(s.iter().copied(), BLUE.stroke_width(2)))?;
+    Ok(())
+}
+
+/// Depth, vertical speed (positive down), tilt and spin against time, phases shaded.
+pub fn dive_figure(
+    title: &str,
+    [depth, speed, tilt, spin]: [&Series; 4],
+    phases: &[Phase],
+    path: &Path,
+) -> Result<PathBuf> {
+    super::figure(path, (1600, 1100), title, 24, |root| {
+        let cells = root.split_evenly((2, 2));
+        panel(&cells[0], "depth of CO", "depth [m]", depth, phases, true)?;
+        panel(
+            &cells[1],
+            "vertical speed (down positive)",
+            "[m/s]",
+            speed,
+            phases,
+            false,
+        )?;
+        panel(
+            &cells[2],
+            "tilt of the body axis from horizontal (nose up positive)",
+            "[deg]",
+            tilt,
+            phases,
+            false,
+        )?;
+        panel(
+            &cells[3],
+            "spin about the body axis",
+            "[deg]",
+            spin,
+            phases,
+            false,
+        )?;
+        Ok(())
+    })
+}
+
+/// A turning circle's path (north x, east y: east to the right) with marked points.
+pub fn turn_figure(
+    title: &str,
+    path_xy: &Series,
+    marks: &[(String, f64, f64)],
+    path: &Path,
+) -> Result<PathBuf> {
+    super::figure(path, (1100, 1000), title, 24, |root| {
+        let (e0, e1) = bounds(path_xy.iter().map(|p| p.1));
+        let (n0, n1) = bounds(path_xy.iter().map(|p| p.0));
+        let half = 0.5 * (e1 - e0).max(n1 - n0).max(1e-6);
+        let (ce, cn) = (0.5 * (e0 + e1), 0.5 * (n0 + n1));
+        let mut c = ChartBuilder::on(root)
+            .margin(15)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d(padded(ce - half, ce + half), padded(cn - half, cn + half))?;
+        c.configure_mesh()
+            .x_desc("east y [m]")
+            .y_desc("north x [m]")
+            .draw()?;
+        c.draw_series(LineSeries::new(
+            path_xy.iter().map(|p| (p.1, p.0)),
+            BLUE.stroke_width(2),
+        ))?;
+        for (name, x, y) in marks {
+            c.draw_series([Circle::new((*y, *x), 6, RED.filled())])?;
+            c.draw_series([Text::new(name.clone(), (*y, *x), ("sans-serif", 16))])?;
+        }
+        Ok(())
+    })
+}
+
+/// End depth against the RK4 step (failed runs marked at the finest step's depth).
+pub fn step_figure(title: &str, scan: &[(f64, Option<f64>)], path: &Path) -> Result<PathBuf> {
+    super::figure(path, (1100, 700), title, 22, |root| {
+        let ok: Vec<(f64, f64)> = scan
+            .iter()
+            .filter_map(|(d, z)| z.map(|z| (d.log10(), z)))
+            .collect();
+        let (x0, x1) = bounds(scan.iter().map(|(d, _)| d.log10()));
+        let (y0, y1) = bounds(ok.iter().map(|p| p.1));
+        let mut c = ChartBuilder::on(root)
+            .margin(15)
+            .x_label_area_size(40)
+            .y_label_area_size(70)
+            .build_cartesian_2d(padded(x0, x1), padded(y0, y1))?;
+        c.configure_mesh()
+            .x_desc("log10 of the RK4 step [s]")
+            .y_desc("end depth [m]")
+            .draw()?;
+        c.draw_series(LineSeries::new(ok.iter().copied(), BLUE.stroke_width(2)))?;
+        c.draw_series(ok.iter().map(|p| Circle::new(*p, 5, BLUE.filled())))?;
+        let y_fail = ok.first().map_or(0.0, |p| p.1);
+        for (d, z) in scan {
+            if z.is_none() {
+                c.draw_series([Cross::new((d.log10(), y_fail), 8, RED.stroke_width(3))])?;
+            }
+        }
+        Ok(())
+    })
+}
