@@ -15,20 +15,13 @@ fn example() -> hydrosim::coefficients::CoefficientFile {
 }
 
 /// The bench of the shipped scenarios with only the runs in `keep`.
-fn bench(file: &hydrosim::coefficients::CoefficientFile, keep: &[RunKind]) -> Bench {
+pub fn bench(file: &hydrosim::coefficients::CoefficientFile, keep: &[RunKind]) -> Bench {
     let mut b = Bench::new(&root().join("hydrosim/scenarios"), file).unwrap();
-    let (runs, paths): (Vec<_>, Vec<_>) = b
-        .runs
-        .iter()
-        .cloned()
-        .zip(b.paths.iter().cloned())
-        .filter(|((k, _), _)| keep.contains(k))
-        .unzip();
-    (b.runs, b.paths) = (runs, paths);
+    b.keep(keep);
     b
 }
 
-fn settings(draws: usize, threads: usize, sources: Vec<Source>, seed: u64) -> Settings {
+pub fn settings(draws: usize, threads: usize, sources: Vec<Source>, seed: u64) -> Settings {
     Settings {
         seed,
         min_draws: draws,

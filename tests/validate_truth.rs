@@ -2,39 +2,30 @@
 //! spread of the results of fifty fits of batches made from the same truth with independent
 //! noise seeds.
 
-use crate::root;
+use crate::validate::{bench, settings};
 use hydrofit::synth::{self, SynthOptions};
 use hydrofit::validate::draw::{Perturbation, Source};
-use hydrofit::validate::montecarlo::{self, Settings, Spread};
+use hydrofit::validate::montecarlo::{self, Spread};
 use hydrofit::validate::results::{Bench, Quantity, RunKind};
 use hydrosim::coefficients::CoefficientFile;
+
+/// The example batch's settings (its truth and noise) with the noise seed `seed`, written
+/// into `dir`.
+fn write_example_truth(dir: &std::path::Path, seed: u64) {
+    let opts = SynthOptions {
+        seed,
+        ..SynthOptions::default()
+    };
+    synth::write_batch(dir, &opts).unwrap();
+}
 
 /// The example batch's settings (the documented truth `synth::truth_model` and the example's
 /// noise) with the noise seed `seed`, written, loaded and fitted.
 fn fitted(seed: u64) -> CoefficientFile {
     let dir = tempfile::tempdir().unwrap();
-    let opts = SynthOptions {
-        seed,
-        ..SynthOptions::default()
-    };
-    synth::write_batch(dir.path(), &opts).unwrap();
+    write_example_truth(dir.path(), seed);
     let b = hydrofit::batch::load(dir.path()).unwrap();
     hydrofit::fit::fit_batch(&b).unwrap().0
-}
-
-/// The shipped scenarios' turning circle and dive, on `file`.
-fn bench(file: &CoefficientFile) -> Bench {
-    let keep = [RunKind::Turn, RunKind::Dive];
-    let mut b = Bench::new(&root().join("hydrosim/scenarios"), file).unwrap();
-    let (runs, paths): (Vec<_>, Vec<_>) = b
-        .runs
-        .iter()
-        .cloned()
-        .zip(b.paths.iter().cloned())
-        .filter(|((k, _), _)| keep.contains(k))
-        .unzip();
-    (b.runs, b.paths) = (runs, paths);
-    b
 }
 
 const QUANTITIES: [Quantity; 2] = [Quantity::TacticalDiameter, Quantity::DiveDepth];
@@ -64,7 +55,7 @@ fn ratios_against_fifty_fits() -> Vec<[f64; 2]> {
             .flat_map(|h| h.join().unwrap())
             .collect()
     });
-    let b = bench(&files[0]);
+    let b = bench(&files[0], &[RunKind::Turn, RunKind::Dive]);
     let per_fit: Vec<[Option<f64>; 2]> = std::thread::scope(|scope| {
         let b = &b;
         let handles: Vec<_> = files
@@ -78,14 +69,7 @@ fn ratios_against_fifty_fits() -> Vec<[f64; 2]> {
             .flat_map(|h| h.join().unwrap())
             .collect()
     });
-    let settings = Settings {
-        seed: 3,
-        min_draws: 400,
-        max_draws: 400,
-        threads: 2,
-        sources: vec![Source::Fitted],
-        rel_tol: 0.01,
-    };
+    let settings = settings(400, 2, vec![Source::Fitted], 3);
     let truth: Vec<Spread> = (0..2)
         .map(|k| Spread::of(&per_fit.iter().map(|r| r[k]).collect::<Vec<_>>()))
         .collect();
@@ -202,11 +186,7 @@ fn the_top_ranked_missing_run_shrinks_the_spread_most_and_as_predicted() {
     use hydrofit::validate::next_runs::{self, Candidate};
     use hydrofit::validate::sensitivity;
     let dir = tempfile::tempdir().unwrap();
-    let opts = SynthOptions {
-        seed: 8100,
-        ..SynthOptions::default()
-    };
-    synth::write_batch(dir.path(), &opts).unwrap();
+    write_example_truth(dir.path(), 8100);
     let (header, all_rows) = case_rows(dir.path());
     // Rows come in sets of five speeds; drop one (two at rudder -10) chosen by a seeded rng.
     let mut rng = hydrofit::random::Rng(8100);
@@ -223,20 +203,8 @@ fn the_top_ranked_missing_run_shrinks_the_spread_most_and_as_predicted() {
     }
     assert_eq!(rows.len(), 90);
     let base = fit_rows(dir.path(), &header, &rows);
-    let b = {
-        let mut b = Bench::new(&root().join("hydrosim/scenarios"), &base).unwrap();
-        let k = b.index(RunKind::Turn).unwrap();
-        (b.runs, b.paths) = (vec![b.runs[k].clone()], vec![b.paths[k].clone()]);
-        b
-    };
-    let settings = Settings {
-        seed: 17,
-        min_draws: 400,
-        max_draws: 400,
-        threads: 2,
-        sources: vec![Source::Fitted],
-        rel_tol: 0.01,
-    };
+    let b = bench(&base, &[RunKind::Turn]);
+    let settings = settings(400, 2, vec![Source::Fitted], 17);
     let q = Quantity::TacticalDiameter;
     let sd_of = |file: &CoefficientFile| {
         let p = Perturbation::new(file, 1.0);
@@ -260,11 +228,7 @@ fn the_top_ranked_missing_run_shrinks_the_spread_most_and_as_predicted() {
     // A case the batch has but the fit left out (its run did not converge) is re-run: the
     // same case from a batch of the same truth with another noise seed.
     let rerun = tempfile::tempdir().unwrap();
-    let rerun_opts = SynthOptions {
-        seed: 8101,
-        ..SynthOptions::default()
-    };
-    synth::write_batch(rerun.path(), &rerun_opts).unwrap();
+    write_example_truth(rerun.path(), 8101);
     let (_, rerun_rows) = case_rows(rerun.path());
     let with = |c: &Candidate| {
         let mut r = rows.clone();

@@ -296,6 +296,16 @@ impl Bench {
         Ok(bench)
     }
 
+    /// Only the runs of `kinds` (a Monte Carlo of fewer results costs less).
+    pub fn keep(&mut self, kinds: &[RunKind]) {
+        let (runs, paths) = std::mem::take(&mut self.runs)
+            .into_iter()
+            .zip(std::mem::take(&mut self.paths))
+            .filter(|((k, _), _)| kinds.contains(k))
+            .unzip();
+        (self.runs, self.paths) = (runs, paths);
+    }
+
     /// The index in `runs` of the run of `kind`.
     pub fn index(&self, kind: RunKind) -> Option<usize> {
         self.runs.iter().position(|(k, _)| *k == kind)
