@@ -4,7 +4,7 @@
 
 use hydrofit::validate::draw::{Perturbation, Source};
 use hydrofit::validate::montecarlo::{self, Settings};
-use hydrofit::validate::results::Bench;
+use hydrofit::validate::results::{Bench, RunKind};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -15,6 +15,31 @@ fn main() {
     let bench = Bench::new(&root.join("hydrosim/scenarios"), &file).expect("the scenarios");
     let p = Perturbation::new(&file, 1.0);
     hydrofit::progress::set_quiet(true);
+    // Where a draw's time goes: each run alone, one thread.
+    for kind in [
+        RunKind::Float,
+        RunKind::Dive,
+        RunKind::Turn,
+        RunKind::ZigZag,
+        RunKind::PullOut,
+    ] {
+        let mut b = bench.clone();
+        b.keep(&[kind]);
+        let s = Settings {
+            seed: 1,
+            min_draws: 20,
+            max_draws: 20,
+            threads: 1,
+            sources: Source::ALL.to_vec(),
+            rel_tol: 0.01,
+        };
+        let t = Instant::now();
+        montecarlo::run(&b, &p, &s);
+        println!(
+            "{kind:?}: {:.1} ms per draw (one thread)",
+            1e3 * t.elapsed().as_secs_f64() / 20.0
+        );
+    }
     for threads in [1, 2] {
         let draws = 40;
         let s = Settings {

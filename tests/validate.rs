@@ -102,6 +102,9 @@ fn validate_writes_a_verdict_per_check_and_exits_1_exactly_when_one_fails() {
         "dive-sequence-1.png",
         "turning-circle-m10.png",
         "rk4-step-scan.png",
+        "band-dive-depth.png",
+        "band-turn-heading.png",
+        "band-turn-paths.png",
     ] {
         assert!(Path::new(&out.join(png)).exists(), "{png}");
         assert!(page.contains(png));

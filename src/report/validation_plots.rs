@@ -148,3 +148,128 @@ pub fn step_figure(title: &str, scan: &[(f64, Option<f64>)], path: &Path) -> Res
         Ok(())
     })
 }
+
+/// The colours of the Monte Carlos in band and path plots (every source, then the fitted
+/// coefficients alone).
+const BAND_COLOURS: [RGBColor; 2] = [RGBColor(60, 110, 200), RGBColor(220, 110, 20)];
+
+/// One band: its name and, at each time `t` (s), the 5 % point, the median and the 95 %
+/// point.
+pub struct BandLines<'a> {
+    /// Its name in the legend.
+    pub name: &'a str,
+    /// Times, s.
+    pub t: &'a [f64],
+    /// 5 % points.
+    pub lo: &'a [f64],
+    /// Medians.
+    pub median: &'a [f64],
+    /// 95 % points.
+    pub hi: &'a [f64],
+}
+
+/// Bands against time: each band's 5-95 % region shaded and its median drawn, with a legend;
+/// below, each band's 5 and 95 % points less its median (a narrow band is visible there).
+/// `down`: the y axis of the upper panel grows downwards (depth).
+pub fn band_figure(
+    title: &str,
+    y_label: &str,
+    down: bool,
+    bands: &[BandLines<'_>],
+    path: &Path,
+) -> Result<PathBuf> {
+    super::figure(path, (1400, 1100), title, 24, |root| {
+        let (upper, lower) = root.split_vertically(700);
+        band_panel(&upper, y_label, down, bands, true)?;
+        band_panel(
+            &lower,
+            &format!("{y_label} less the median"),
+            false,
+            bands,
+            false,
+        )
+    })
+}
+
+/// One panel of [`band_figure`]: the bands as they are (`absolute`) or less their medians.
+fn band_panel(
+    cell: &Area<'_>,
+    y_label: &str,
+    down: bool,
+    bands: &[BandLines<'_>],
+    absolute: bool,
+) -> Drawn {
+    let shift = |b: &BandLines<'_>, i: usize| if absolute { 0.0 } else { b.median[i] };
+    let (x0, x1) = bounds(bands.iter().flat_map(|b| b.t.iter().copied()));
+    let (y0, y1) = bounds(bands.iter().flat_map(|b| {
+        (0..b.t.len()).flat_map(move |i| [b.lo[i] - shift(b, i), b.hi[i] - shift(b, i)])
+    }));
+    let yr = padded(y0, y1);
+    let yr = if down { yr.end..yr.start } else { yr };
+    let mut c = ChartBuilder::on(cell)
+        .margin(15)
+        .x_label_area_size(40)
+        .y_label_area_size(80)
+        .build_cartesian_2d(padded(x0, x1), yr)?;
+    c.configure_mesh().x_desc("t [s]").y_desc(y_label).draw()?;
+    for (k, b) in bands.iter().enumerate() {
+        let col = BAND_COLOURS[k % 2];
+        let n = b.t.len();
+        let ring: Vec<(f64, f64)> = (0..n)
+            .map(|i| (b.t[i], b.hi[i] - shift(b, i)))
+            .chain((0..n).rev().map(|i| (b.t[i], b.lo[i] - shift(b, i))))
+            .collect();
+        c.draw_series([Polygon::new(ring, col.mix(0.25).filled())])?;
+        c.draw_series(LineSeries::new(
+            (0..n).map(|i| (b.t[i], b.median[i] - shift(b, i))),
+            col.stroke_width(2),
+        ))?
+        .label(format!("{}: median, 5-95 % shaded", b.name))
+        .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], col.stroke_width(3)));
+    }
+    c.configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()?;
+    Ok(())
+}
+
+/// Paths (north x, east y: east to the right) of several draws per Monte Carlo.
+pub fn paths_figure(title: &str, sets: &[(String, Vec<Series>)], path: &Path) -> Result<PathBuf> {
+    super::figure(path, (1100, 1000), title, 24, |root| {
+        let all = || sets.iter().flat_map(|(_, s)| s.iter().flatten());
+        let (e0, e1) = bounds(all().map(|p| p.1));
+        let (n0, n1) = bounds(all().map(|p| p.0));
+        let half = 0.5 * (e1 - e0).max(n1 - n0).max(1e-6);
+        let (ce, cn) = (0.5 * (e0 + e1), 0.5 * (n0 + n1));
+        let mut c = ChartBuilder::on(root)
+            .margin(15)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d(padded(ce - half, ce + half), padded(cn - half, cn + half))?;
+        c.configure_mesh()
+            .x_desc("east y [m]")
+            .y_desc("north x [m]")
+            .draw()?;
+        for (k, (name, paths)) in sets.iter().enumerate() {
+            let col = BAND_COLOURS[k % 2];
+            for (i, p) in paths.iter().enumerate() {
+                let s = c.draw_series(LineSeries::new(
+                    p.iter().map(|q| (q.1, q.0)),
+                    col.mix(0.5).stroke_width(1),
+                ))?;
+                if i == 0 {
+                    s.label(format!("{name}: {} draws", paths.len()))
+                        .legend(move |(x, y)| {
+                            PathElement::new([(x, y), (x + 20, y)], col.stroke_width(3))
+                        });
+                }
+            }
+        }
+        c.configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()?;
+        Ok(())
+    })
+}

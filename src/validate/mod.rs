@@ -5,12 +5,14 @@
 //! - `draw`: the uncertain inputs and one draw of them;
 //! - `results`: the quantities, the scenarios that give them and how they are measured
 //!   (`peak`: a peak between the rows);
-//! - `montecarlo`: the seeded, thread-independent, adaptive Monte Carlo;
+//! - `montecarlo`: the seeded, thread-independent, adaptive Monte Carlo (`bands`: its first
+//!   draws' depth and heading against time);
 //! - `sensitivity`: linearised shares, screened by the draws' rank correlations;
 //! - `checks` and `numerics`: the checks and their verdicts;
 //! - `next_runs`: the candidate CFD runs ranked by the variance they would remove;
 //! - `outcome`: what a validation found; `page`: the Markdown page.
 
+pub mod bands;
 pub mod checks;
 pub mod draw;
 pub mod montecarlo;
@@ -100,7 +102,13 @@ pub fn validate(o: &Options) -> Result<Validation> {
     ];
     let nominal = bench.outcome(&p.apply(&vec![0.0; p.inputs().len()]));
     let given = o.coefficients.as_ref().map(|_| &file);
-    let (checks, plots) = page::checks_and_plots(&o.scenarios, given, &fitted, &o.output)?;
+    let (checks, mut plots) = page::checks_and_plots(&o.scenarios, given, &fitted, &o.output)?;
+    plots.extend(bands::write(
+        &bench,
+        &p,
+        &[("every source", &all), ("fitted coefficients", &fitted)],
+        &o.output,
+    )?);
     let mut v = Validation {
         checks,
         fitted,
