@@ -19,6 +19,7 @@ mod json;
 pub mod locate;
 pub mod manoeuvring;
 pub mod prime;
+pub mod rudder_index;
 pub mod rudder_sign;
 pub mod terms;
 
@@ -364,109 +365,5 @@ impl CoefficientFile {
         v.sort_by(f64::total_cmp);
         v.dedup();
         v
-    }
-
-    fn exact(&self, rudder_deg: f64, axis: VelocityAxis, dir: Direction) -> Option<&DampingSet> {
-        self.sets
-            .iter()
-            .map(|s| &s.set)
-            .find(|s| s.rudder_deg == rudder_deg && s.axis == axis && s.direction == dir)
-    }
-
-    /// The set at any rudder angle `rudder_deg` (degrees, the unit the file keys its sets
-    /// by): linear interpolation between neighbouring measured angles; mirror symmetry for
-    /// an angle whose opposite is in the measured range (or within [`RANGE_EDGE_DEG`] of
-    /// it). An angle within [`RANGE_EDGE_DEG`] outside the measured range that the mirror
-    /// does not cover is taken at the range's end.
-    pub fn set_at(
-        &self,
-        rudder_deg: f64,
-        axis: VelocityAxis,
-        dir: Direction,
-    ) -> Result<DampingSet, CoefficientError> {
-        let missing = CoefficientError::Missing {
-            rudder_deg,
-            axis,
-            direction: dir,
-        };
-        // The measured range and the neighbours of the angle by one scan of the sets (the
-        // simulator calls this three times per derivative: no sorting, no allocation).
-        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for s in &self.sets {
-            lo = lo.min(s.set.rudder_deg);
-            hi = hi.max(s.set.rudder_deg);
-        }
-        if self.sets.is_empty() {
-            return Err(missing);
-        }
-        let within = |d: f64, tol: f64| d >= lo - tol && d <= hi + tol;
-        let inside = |d: f64| within(d, 1e-12);
-        if !inside(rudder_deg) && within(-rudder_deg, RANGE_EDGE_DEG) {
-            // tau(delta, nu) = S tau(-delta, S nu): nu_j flips with S_j.
-            let m_j = MIRROR[axis.index()];
-            let d2 = if m_j < 0.0 { dir.opposite() } else { dir };
-            let s = self.set_at(-rudder_deg, axis, d2)?;
-            return Ok(DampingSet {
-                rudder_deg,
-                axis,
-                direction: dir,
-                linear: std::array::from_fn(|i| MIRROR[i] * m_j * s.linear[i]),
-                quadratic: std::array::from_fn(|i| MIRROR[i] * m_j * s.quadratic[i]),
-            });
-        }
-        if !within(rudder_deg, RANGE_EDGE_DEG) {
-            return Err(missing);
-        }
-        let at = rudder_deg.clamp(lo, hi);
-        // a1: the smallest angle >= at - 1e-12; a0: the largest angle below it.
-        let (mut a0, mut a1) = (f64::NEG_INFINITY, f64::INFINITY);
-        for s in &self.sets {
-            let a = s.set.rudder_deg;
-            if a >= at - 1e-12 {
-                a1 = a1.min(a);
-            } else {
-                a0 = a0.max(a);
-            }
-        }
-        if (a1 - at).abs() <= 1e-12 || a0 == f64::NEG_INFINITY {
-            return self.exact(a1, axis, dir).cloned().ok_or(missing);
-        }
-        let (s0, s1) = match (self.exact(a0, axis, dir), self.exact(a1, axis, dir)) {
-            (Some(a), Some(b)) => (a, b),
-            _ => return Err(missing),
-        };
-        let w = (at - a0) / (a1 - a0);
-        Ok(DampingSet {
-            rudder_deg,
-            axis,
-            direction: dir,
-            linear: std::array::from_fn(|i| (1.0 - w) * s0.linear[i] + w * s1.linear[i]),
-            quadratic: std::array::from_fn(|i| (1.0 - w) * s0.quadratic[i] + w * s1.quadratic[i]),
-        })
-    }
-
-    /// Damping force `[X Y Z K M N]` (N, N m) at body velocity `nu = [u v w p q r]` (m/s,
-    /// rad/s) relative to the water and rudder angle `rudder` (rad): translational sets by
-    /// superposition over u, v, w with direction switching, plus the rotational terms. (The
-    /// sets are keyed by the file's degrees; [`CoefficientFile::set_at`] takes those.)
-    pub fn damping(&self, nu: [f64; 6], rudder: f64) -> Result<[f64; 6], CoefficientError> {
-        let rudder_deg = rudder.to_degrees();
-        let mut tau = [0.0; 6];
-        for axis in VelocityAxis::ALL {
-            let v = nu[axis.index()];
-            if v == 0.0 {
-                continue;
-            }
-            let f = self.set_at(rudder_deg, axis, Direction::of(v))?.force(v);
-            for i in 0..6 {
-                tau[i] += f[i];
-            }
-        }
-        for k in 0..3 {
-            let w = nu[3 + k];
-            tau[3 + k] +=
-                self.rotational.linear[k] * w + self.rotational.quadratic[k] * w * w.abs();
-        }
-        Ok(tau)
     }
 }

@@ -3,6 +3,7 @@
 
 use crate::added_mass;
 use crate::analytic::DragModel;
+use crate::coefficients::rudder_index::IndexedFile;
 use crate::coefficients::CoefficientFile;
 use crate::dynamics::{self, Mat6};
 use crate::frame::Vec3;
@@ -111,7 +112,7 @@ impl Model {
                     )
                 })?;
                 let am = c.added_mass.matrix;
-                (Damping::Cfd(Box::new(c)), am)
+                (Damping::Cfd(Box::new(IndexedFile::new(c))), am)
             }
             DampingChoice::Analytic => {
                 let m = DragModel {

@@ -2,7 +2,7 @@
 //! commands, force terms, output rows and trajectories, and a scenario's initial state.
 
 use crate::analytic::DragModel;
-use crate::coefficients::CoefficientFile;
+use crate::coefficients::rudder_index::IndexedFile;
 use crate::dynamics;
 use crate::frame::Vec3;
 use crate::integrate;
@@ -36,7 +36,7 @@ pub enum SimError {
 /// The damping model in use.
 pub enum Damping {
     /// Fitted CFD sets.
-    Cfd(Box<CoefficientFile>),
+    Cfd(Box<IndexedFile>),
     /// The textbook model and strip-theory rotational damping.
     Analytic(DragModel),
 }
