@@ -189,7 +189,9 @@ pub struct Scenario {
     pub output_rate_hz: f64,
     /// Integrator.
     pub integrator: IntegratorChoice,
-    /// RK4 step, s (the report: stable only below 0.01 s in Simulink).
+    /// RK4 step, s (the report: stable only below 0.01 s in Simulink); with Dormand-Prince,
+    /// how often a zig-zag's heading is watched near a switch (further from it, at half the
+    /// time the heading rate needs to reach the switch angle).
     pub step_s: f64,
     /// Dormand-Prince relative and absolute tolerance.
     pub tolerance: [f64; 2],

@@ -111,7 +111,7 @@ pub fn convergence(
         agree(
             "the Monte Carlo's integrator against RK4 at half the step".into(),
             &format!(
-                "Dormand-Prince 5(4) at rtol {:e}, steps up to {DRAW_MAX_STEP_S} s, zig-zag watched every {DRAW_WATCH_S} s, rows at {DRAW_OUTPUT_HZ} Hz",
+                "Dormand-Prince 5(4) at rtol {:e}, steps up to {DRAW_MAX_STEP_S} s, zig-zag watched down to every {DRAW_WATCH_S} s near a switch, rows at {DRAW_OUTPUT_HZ} Hz",
                 DRAW_TOLERANCE[0]
             ),
             &fine,

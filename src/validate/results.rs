@@ -22,8 +22,9 @@ pub const APPROACH_S: f64 = crate::manoeuvres::APPROACH_S;
 pub const DRAW_TOLERANCE: [f64; 2] = [1e-5, 1e-7];
 /// The draws' largest step, s.
 pub const DRAW_MAX_STEP_S: f64 = 0.2;
-/// How often a draw's zig-zag watches the heading, s (the scenario's `step_s` does that job
-/// for the adaptive integrator).
+/// How often a draw's zig-zag watches the heading near a switch, s (the scenario's `step_s`
+/// does that job for the adaptive integrator; further from the switch it watches at half the
+/// time the heading rate needs to reach it).
 pub const DRAW_WATCH_S: f64 = 0.02;
 /// The draws' output rate, Hz (crossing times are interpolated between rows).
 pub const DRAW_OUTPUT_HZ: f64 = 2.0;

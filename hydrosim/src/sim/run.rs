@@ -173,6 +173,24 @@ impl Actuators {
         }
     }
 
+    /// How long the heading can be left unwatched in a zig-zag (s): half the time the
+    /// heading rate would take to turn the rest of the switch angle, between `fine` (the
+    /// scenario's watch step, near the switch) and `coarse` (the largest step).
+    fn zigzag_watch(&self, y: &State, rudder_sign: f64, fine: f64, coarse: f64) -> f64 {
+        let Some(z) = self.zigzag else {
+            return coarse;
+        };
+        let [phi, theta, psi] = dynamics::euler(&dynamics::rotation(&y.attitude));
+        let turned = crate::autopilot::angle_error(psi, z.start_heading);
+        let remaining = z.switch - turned * z.rudder.signum() * rudder_sign;
+        let (q, r) = (y.velocity[4], y.velocity[5]);
+        let rate = ((q * phi.sin() + r * phi.cos()) / theta.cos().max(1e-6)).abs();
+        if remaining <= 0.0 || !remaining.is_finite() {
+            return fine;
+        }
+        (0.5 * remaining / rate.max(1e-12)).clamp(fine, coarse.max(fine))
+    }
+
     /// The earliest pending actuator end, s.
     fn next_stop(&self) -> Option<f64> {
         [self.stops.pump, self.stops.battery, self.stops.rudder]
@@ -278,7 +296,16 @@ pub fn run(s: &Scenario, model: &Model) -> Result<Trajectory, SimError> {
         }
         // A zig-zag watches the heading at every integration step.
         if act.zigzag.is_some() {
-            next = next.min(t + s.step_s.min(s.max_step_s));
+            // Fixed steps watch at every step; the adaptive integrator watches as often as the
+            // heading's approach to the switch needs, at `step_s` near it.
+            let fine = s.step_s.min(s.max_step_s);
+            let watch = match s.integrator {
+                IntegratorChoice::Dp45 => {
+                    act.zigzag_watch(&y, model.rudder_sign, fine, s.max_step_s)
+                }
+                _ => fine,
+            };
+            next = next.min(t + watch);
         }
         let (y1, n) = integrate_interval(s, model, act.cmd, (t, next), &y, &mut h_dp)?;
         y = y1;
