@@ -86,6 +86,18 @@ pub fn dive_figure(
     })
 }
 
+/// Equal east and north ranges (padded) around `(north, east)` points, so that a circle looks
+/// round.
+fn square<'a>(
+    points: impl Iterator<Item = &'a (f64, f64)> + Clone,
+) -> (std::ops::Range<f64>, std::ops::Range<f64>) {
+    let (e0, e1) = bounds(points.clone().map(|p| p.1));
+    let (n0, n1) = bounds(points.map(|p| p.0));
+    let half = 0.5 * (e1 - e0).max(n1 - n0).max(1e-6);
+    let (ce, cn) = (0.5 * (e0 + e1), 0.5 * (n0 + n1));
+    (padded(ce - half, ce + half), padded(cn - half, cn + half))
+}
+
 /// A turning circle's path (north x, east y: east to the right) with marked points.
 pub fn turn_figure(
     title: &str,
@@ -94,15 +106,12 @@ pub fn turn_figure(
     path: &Path,
 ) -> Result<PathBuf> {
     super::figure(path, (1100, 1000), title, 24, |root| {
-        let (e0, e1) = bounds(path_xy.iter().map(|p| p.1));
-        let (n0, n1) = bounds(path_xy.iter().map(|p| p.0));
-        let half = 0.5 * (e1 - e0).max(n1 - n0).max(1e-6);
-        let (ce, cn) = (0.5 * (e0 + e1), 0.5 * (n0 + n1));
+        let (east, north) = square(path_xy.iter());
         let mut c = ChartBuilder::on(root)
             .margin(15)
             .x_label_area_size(40)
             .y_label_area_size(60)
-            .build_cartesian_2d(padded(ce - half, ce + half), padded(cn - half, cn + half))?;
+            .build_cartesian_2d(east, north)?;
         c.configure_mesh()
             .x_desc("east y [m]")
             .y_desc("north x [m]")
@@ -237,16 +246,12 @@ fn band_panel(
 /// Paths (north x, east y: east to the right) of several draws per Monte Carlo.
 pub fn paths_figure(title: &str, sets: &[(String, Vec<Series>)], path: &Path) -> Result<PathBuf> {
     super::figure(path, (1100, 1000), title, 24, |root| {
-        let all = || sets.iter().flat_map(|(_, s)| s.iter().flatten());
-        let (e0, e1) = bounds(all().map(|p| p.1));
-        let (n0, n1) = bounds(all().map(|p| p.0));
-        let half = 0.5 * (e1 - e0).max(n1 - n0).max(1e-6);
-        let (ce, cn) = (0.5 * (e0 + e1), 0.5 * (n0 + n1));
+        let (east, north) = square(sets.iter().flat_map(|(_, s)| s.iter().flatten()));
         let mut c = ChartBuilder::on(root)
             .margin(15)
             .x_label_area_size(40)
             .y_label_area_size(60)
-            .build_cartesian_2d(padded(ce - half, ce + half), padded(cn - half, cn + half))?;
+            .build_cartesian_2d(east, north)?;
         c.configure_mesh()
             .x_desc("east y [m]")
             .y_desc("north x [m]")

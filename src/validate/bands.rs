@@ -139,27 +139,29 @@ pub fn write(
             .collect()
     };
     let mut files = Vec::new();
-    let depth = band(0);
-    if !depth.is_empty() {
-        plots::band_figure(
+    for (k, title, label, down, file) in [
+        (
+            0,
             "dive sequence 1: depth of CO, 5-95 % of the draws",
             "depth [m]",
             true,
-            &lines(&depth),
-            &out.join("band-dive-depth.png"),
-        )?;
-        files.push("band-dive-depth.png".to_string());
-    }
-    let head = band(1);
-    if !head.is_empty() {
-        plots::band_figure(
+            "band-dive-depth.png",
+        ),
+        (
+            1,
             "-10 deg turning circle: heading, 5-95 % of the draws",
             "heading [deg]",
             false,
-            &lines(&head),
-            &out.join("band-turn-heading.png"),
-        )?;
-        files.push("band-turn-heading.png".to_string());
+            "band-turn-heading.png",
+        ),
+    ] {
+        let b = band(k);
+        if !b.is_empty() {
+            plots::band_figure(title, label, down, &lines(&b), &out.join(file))?;
+            files.push(file.to_string());
+        }
+    }
+    if runs.iter().any(|(_, r)| r.iter().any(|x| !x[2].is_empty())) {
         let paths: Vec<(String, Vec<Series>)> = runs
             .iter()
             .map(|(name, r)| {

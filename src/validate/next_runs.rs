@@ -32,6 +32,7 @@ use super::results::{Bench, Quantity};
 use super::sensitivity::Sensitivity;
 use hydrosim::coefficients::{CoefficientFile, FittedSet, SetSource};
 use hydrosim::frame::{Direction, ForceComponent, VelocityAxis};
+use hydrosim::lift::Lift;
 
 /// Drift angles of the drift-run candidates, degrees.
 pub const DRIFT_DEG: [f64; 4] = [2.5, 5.0, 7.5, 10.0];
@@ -127,8 +128,12 @@ pub fn rank(bench: &Bench, p: &Perturbation, mc: &MonteCarlo, s: &Sensitivity) -
         .filter(|&k| drawn(k) && p.nominal_file().manoeuvring.is_none())
     {
         let g = gradient(k);
+        let lifts = body_lifts(bench, p);
         for (speed_mps, drift_deg) in drift_cases(p.nominal_file()) {
-            if let Some(v) = drift_pair_variance(bench, p, speed_mps, drift_deg) {
+            let v = lifts
+                .as_ref()
+                .and_then(|l| drift_pair_variance(p, l, speed_mps, drift_deg));
+            if let Some(v) = v {
                 let reduction = g * g * (1.0 / 3.0 - v).max(0.0);
                 out.push((
                     Candidate::DriftPair {
@@ -336,14 +341,9 @@ fn drift_cases(file: &CoefficientFile) -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// The variance of `xi_BL` a pair of drift runs at `+-drift_deg` and `speed_mps` measures
-/// (None: the bench has no surface run to take the lift model from).
-fn drift_pair_variance(
-    bench: &Bench,
-    p: &Perturbation,
-    speed_mps: f64,
-    drift_deg: f64,
-) -> Option<f64> {
+/// Jorgensen's and Hoerner's lift of the bench's surface run (None: it has none), the two
+/// ends of the body-lift input.
+fn body_lifts(bench: &Bench, p: &Perturbation) -> Option<(Lift, Lift)> {
     let k = bench.index(super::results::RunKind::Turn)?;
     let zero = vec![0.0; p.inputs().len()];
     let lift_at = |share: f64| {
@@ -351,7 +351,17 @@ fn drift_pair_variance(
         d.hoerner_share = Some(share);
         bench.model(k, &d).ok().map(|m| m.lift)
     };
-    let (j, h) = (lift_at(0.0)?, lift_at(1.0)?);
+    Some((lift_at(0.0)?, lift_at(1.0)?))
+}
+
+/// The variance of `xi_BL` a pair of drift runs at `+-drift_deg` and `speed_mps` measures
+/// (None: the bench has no surface run to take the lift model from).
+fn drift_pair_variance(
+    p: &Perturbation,
+    (j, h): &(Lift, Lift),
+    speed_mps: f64,
+    drift_deg: f64,
+) -> Option<f64> {
     let b = drift_deg.to_radians();
     let nu = [speed_mps * b.cos(), speed_mps * b.sin(), 0.0, 0.0, 0.0, 0.0];
     let (fj, fh) = (j.force(nu, 0.0), h.force(nu, 0.0));
