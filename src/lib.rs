@@ -23,6 +23,7 @@ pub mod io;
 pub mod manoeuvres;
 pub mod progress;
 pub mod random;
+pub mod refit;
 pub mod report;
 pub mod session;
 pub mod simulate;

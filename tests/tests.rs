@@ -15,6 +15,7 @@ mod mesh_cli;
 mod outputs;
 mod props;
 mod readers;
+mod refit;
 mod robust;
 mod tables;
 mod validate;

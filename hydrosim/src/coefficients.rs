@@ -18,6 +18,7 @@ mod check;
 mod json;
 pub mod locate;
 pub mod manoeuvring;
+pub mod origin;
 pub mod prime;
 pub mod rudder_index;
 pub mod rudder_sign;
@@ -27,6 +28,7 @@ use crate::frame::{Direction, ForceComponent, LoadKind, VelocityAxis};
 pub use added_mass::{AddedMass, AddedMassConvergence, AddedMassMethod};
 pub use basis::UncertaintyBasis;
 pub use manoeuvring::Manoeuvring;
+pub use origin::{Input, PointOrigin, PreviousFile, RefitRecord, Replacement};
 use serde::{Deserialize, Serialize};
 
 /// Schema name written in every coefficient file.
@@ -39,6 +41,8 @@ pub const SCHEMA: &str = "hydrofit.coefficients";
 /// `convergence`. Version 4 adds the optional `manoeuvring` section (derivatives fitted from
 /// combined-motion runs, [`manoeuvring::Manoeuvring`]): a reader that ignored it would count
 /// the lift twice or not at all, so the version moves. Versions 1 to 3 read unchanged.
+/// Within version 4, optional additions a reader may ignore: each point's `precision` and
+/// `origin`, each input's `batch`, and `provenance.refit` (written by `hydrofit refit`).
 pub const VERSION: u32 = 4;
 /// The oldest schema version read.
 pub const MIN_VERSION: u32 = 1;
@@ -155,6 +159,19 @@ pub struct PointRecord {
     /// How `uncertainty` was obtained (absent: `history`).
     #[serde(default, skip_serializing_if = "UncertaintyBasis::is_history")]
     pub basis: UncertaintyBasis,
+    /// Print precision of each value as a standard uncertainty (the last printed digit's
+    /// unit / sqrt(12)), N and N m: it bounds the noise model's floors when a refit fits the
+    /// point again. Absent (older files): 0.
+    #[serde(default, skip_serializing_if = "all_zero")]
+    pub precision: [f64; 6],
+    /// The point's batch and files (refits only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub origin: Option<PointOrigin>,
+}
+
+/// Whether every entry is 0 (serde's test for leaving `precision` out).
+fn all_zero(v: &[f64; 6]) -> bool {
+    v.iter().all(|x| *x == 0.0)
 }
 
 /// The factor by which the batch's scatter about its fits scales the runs' own uncertainties
@@ -264,15 +281,6 @@ pub struct Rotational {
     pub source: String,
 }
 
-/// One input file of the provenance.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Input {
-    /// Path relative to the batch folder.
-    pub file: String,
-    /// SHA-256, hex.
-    pub sha256: String,
-}
-
 /// Where a file came from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Provenance {
@@ -284,6 +292,9 @@ pub struct Provenance {
     pub inputs: Vec<Input>,
     /// The settings the fit ran with.
     pub settings: serde_json::Value,
+    /// What a refit merged (absent: a plain fit of one batch).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub refit: Option<RefitRecord>,
 }
 
 /// A coefficient file (`coefficients/<batch>.json`).

@@ -182,6 +182,7 @@ pub(super) fn extract(
             .fold(verdict.rel_uncertainty, f64::max),
         status,
         notes,
+        origin: None,
     })
 }
 

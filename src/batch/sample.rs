@@ -111,6 +111,10 @@ pub struct Sample {
     pub status: Status,
     /// Why the status is not `Converged`, and other notes (restarts, truncated rows).
     pub notes: Vec<String>,
+    /// The batch and files of the run's point, written with the point into the coefficient
+    /// file: set by a refit, which fits runs of several batches together (`None`: a plain
+    /// fit's run, or a point of the refit chain's first batch).
+    pub origin: Option<hydrosim::coefficients::PointOrigin>,
 }
 
 impl Sample {

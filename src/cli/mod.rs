@@ -9,6 +9,7 @@ mod hydrostatics;
 mod layout;
 mod mesh_check;
 mod pipeline;
+mod refit;
 mod tools;
 mod validate;
 mod values;
@@ -19,6 +20,7 @@ pub use hydrostatics::{BuoyancyArgs, CrosscheckArgs, EquilibriumArgs};
 pub use layout::Layout;
 pub use mesh_check::MeshCheckArgs;
 pub use pipeline::{run_table, summary, FitArgs, IngestArgs, RunArgs, REALISTIC_SEED};
+pub use refit::{RefitArgs, ReplaceArg};
 pub use tools::{AddedMassArgs, ManoeuvresArgs, SimulateArgs, SynthArgs};
 pub use validate::ValidateArgs;
 
@@ -85,6 +87,12 @@ pub enum Command {
     /// and a family-wise flag; sets added and removed, noise model and added mass; Markdown
     /// on stdout (JSON with --json), a PNG with --plots.
     Diff(DiffArgs),
+    /// Fit a new CFD batch together with the points of a previous coefficient file: new
+    /// sets added, new speeds joined to their sets, repeats replaced (--replace newer,
+    /// [refit] replaces) or fitted beside agreeing originals, the noise model re-estimated
+    /// over the union, unchanged sets copied as they were; writes the file and its report and
+    /// prints the diff against the previous file.
+    Refit(RefitArgs),
     /// The report's validation cases as checks with verdicts, the Monte Carlo over the fitted
     /// covariance and the model-form ranges, sensitivity, and which CFD runs would shrink the
     /// uncertainty most; writes reports/validation/
@@ -109,6 +117,7 @@ impl Command {
             Command::Export(a) => a.run(),
             Command::Diff(a) => a.run(),
             Command::Validate(a) => a.run(),
+            Command::Refit(a) => a.run(),
         }
     }
 }

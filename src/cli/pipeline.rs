@@ -119,6 +119,18 @@ fn ingest(dir: &Path, out: &Path, allow_partial: bool) -> crate::Result<Batch> {
 
 fn fit(b: &Batch, coef: &Path, report_dir: &Path, plots: Option<&Path>) -> crate::Result<()> {
     let (file, sum) = crate::fit::fit_batch(b)?;
+    write_fit(b, &file, &sum, coef, report_dir, plots)
+}
+
+/// Write a fitted file, its fit report and (with `plots`) its plots, and print the summary.
+pub(super) fn write_fit(
+    b: &Batch,
+    file: &hydrosim::coefficients::CoefficientFile,
+    sum: &crate::fit::FitSummary,
+    coef: &Path,
+    report_dir: &Path,
+    plots: Option<&Path>,
+) -> crate::Result<()> {
     let mut notes = Vec::new();
     for m in &sum.missing {
         notes.push(format!("missing: {m}"));
@@ -133,14 +145,14 @@ fn fit(b: &Batch, coef: &Path, report_dir: &Path, plots: Option<&Path>) -> crate
         notes.push(format!("used, convergence not confirmed: {m}"));
     }
     notes.push(crate::fit::report::rudder_sign_note(
-        &file,
+        file,
         b.config.fit.rudder_turns_bow,
     ));
-    let md = crate::fit::report::markdown(&file, &notes);
+    let md = crate::fit::report::markdown(file, &notes);
     let report = report_dir.join("fit-report.md");
-    crate::fit::write_coefficients(&file, coef)?;
+    crate::fit::write_coefficients(file, coef)?;
     crate::io::write_atomic(&report, md.as_bytes())?;
-    let c = crate::fit::report::poor_counts(&file);
+    let c = crate::fit::report::poor_counts(file);
     let fits: usize = file.sets.iter().map(|s| s.stats.len()).sum();
     println!(
         "fit: {} sets, {fits} component fits; poor fits: diagonal {} noise-dominated / {} outlier, cross {} noise-dominated / {} outlier, {} other",
@@ -158,19 +170,19 @@ fn fit(b: &Batch, coef: &Path, report_dir: &Path, plots: Option<&Path>) -> crate
         println!("  {n}");
     }
     use crate::fit::report::{flagged, SeriesFlag};
-    for n in flagged(&file, SeriesFlag::Inconsistent) {
+    for n in flagged(file, SeriesFlag::Inconsistent) {
         println!("  inconsistent with the noise model (standard errors scaled): {n}");
     }
-    for n in flagged(&file, SeriesFlag::Unverifiable) {
+    for n in flagged(file, SeriesFlag::Unverifiable) {
         println!("  unverifiable (no more points than terms, nothing checks it): {n}");
     }
-    for n in flagged(&file, SeriesFlag::AmbiguousOutliers) {
+    for n in flagged(file, SeriesFlag::AmbiguousOutliers) {
         println!("  ambiguous outliers (their spread is in the standard errors): {n}");
     }
     println!("coefficients: {}", coef.display());
     println!("fit report: {}", report.display());
     if let Some(p) = plots {
-        let files = crate::report::fit_plots::write_all(&file, p)?;
+        let files = crate::report::fit_plots::write_all(file, p)?;
         println!("fit plots: {} PNG files in {}", files.len(), p.display());
     }
     Ok(())

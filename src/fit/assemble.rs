@@ -54,8 +54,26 @@ fn analytic_parts(batch: &Batch) -> Result<(Rotational, AddedMass)> {
     ))
 }
 
+/// The batch folder's name.
+pub fn batch_name(batch: &Batch) -> String {
+    batch
+        .dir
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default()
+}
+
 /// Fit every set of a batch and assemble its coefficient file.
 pub fn fit_batch(batch: &Batch) -> Result<(CoefficientFile, FitSummary)> {
+    fit_batch_then(batch, |_| ())
+}
+
+/// [`fit_batch`], with `adjust` applied to the file once its sets are fitted and before the
+/// combined-motion runs are fitted against them (a refit copies its unchanged sets there).
+pub fn fit_batch_then(
+    batch: &Batch,
+    adjust: impl FnOnce(&mut CoefficientFile),
+) -> Result<(CoefficientFile, FitSummary)> {
     let fit = fit_groups(batch)?;
     let cfg = &batch.config.fit;
     let mut summary = fit.summary;
@@ -65,11 +83,12 @@ pub fn fit_batch(batch: &Batch) -> Result<(CoefficientFile, FitSummary)> {
         .iter()
         .chain(batch.samples.iter().flat_map(|s| s.inputs.iter()))
         .map(|i| Input {
+            batch: None,
             file: i.file.clone(),
             sha256: i.sha256.clone(),
         })
         .collect();
-    inputs.sort_by(|a, b| a.file.cmp(&b.file));
+    inputs.sort();
     inputs.dedup();
     let settings = serde_json::json!({
         "fit": serde_json::to_value(cfg).unwrap_or_default(),
@@ -93,15 +112,13 @@ pub fn fit_batch(batch: &Batch) -> Result<(CoefficientFile, FitSummary)> {
         manoeuvring: None,
         provenance: Provenance {
             tool: format!("hydrofit {}", env!("CARGO_PKG_VERSION")),
-            batch: batch
-                .dir
-                .file_name()
-                .map(|n| n.to_string_lossy().into_owned())
-                .unwrap_or_default(),
+            batch: batch_name(batch),
             inputs,
             settings,
+            refit: None,
         },
     };
+    adjust(&mut file);
     file.manoeuvring = fit_manoeuvring(batch, &file, &mut summary.excluded);
     Ok((file, summary))
 }

@@ -8,7 +8,8 @@ use super::series::{fit_series_weighted, Term};
 use crate::batch::{Batch, Sample, Status};
 use crate::error::{Error, Result};
 use hydrosim::coefficients::{
-    DampingSet, FittedSet, NoiseModel, PointRecord, SetSource, TermStats, UncertaintyBasis,
+    DampingSet, FittedSet, NoiseModel, PointOrigin, PointRecord, SetSource, TermStats,
+    UncertaintyBasis,
 };
 use hydrosim::frame::{Direction, ForceComponent, VelocityAxis};
 use std::collections::BTreeMap;
@@ -61,6 +62,8 @@ pub struct SetPoint {
     pub precision: [f64; 6],
     /// How `uncertainty` was obtained.
     pub basis: UncertaintyBasis,
+    /// The point's batch and files (refits only).
+    pub origin: Option<PointOrigin>,
 }
 
 /// The points of a batch grouped by set, each set sorted by |nu|.
@@ -135,6 +138,7 @@ pub fn group(batch: &Batch, summary: &mut FitSummary) -> Result<Groups> {
             uncertainty: s.uncertainty,
             precision: s.precision,
             basis: s.uncertainty_basis(),
+            origin: s.origin.clone(),
         });
     }
     for pts in groups.values_mut() {
@@ -228,6 +232,8 @@ fn fit_set(
                 tau: p.tau,
                 uncertainty: p.uncertainty,
                 basis: p.basis,
+                precision: p.precision,
+                origin: p.origin.clone(),
             })
             .collect(),
     }

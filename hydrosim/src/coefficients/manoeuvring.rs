@@ -215,6 +215,9 @@ pub struct ManoeuvringPoint {
     pub single_axis: [f64; 6],
     /// The plane of the run.
     pub plane: Plane,
+    /// The point's batch and files (refits only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub origin: Option<super::origin::PointOrigin>,
 }
 
 /// The `manoeuvring` section of a coefficient file.

@@ -262,6 +262,7 @@ fn points_of(batch: &Batch, file: &CoefficientFile, excluded: &mut Vec<String>) 
                 basis: s.uncertainty_basis(),
                 single_axis,
                 plane,
+                origin: s.origin.clone(),
             },
         });
     }

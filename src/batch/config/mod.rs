@@ -5,10 +5,14 @@ use super::convergence::WindowRule;
 use super::frame::{axis_index, CfdAxis, FrameMap};
 use crate::error::{Error, Result};
 use crate::fit::config::FitConfig;
-use hydrosim::added_mass::{AddedMassMethod, AddedMassSettings};
 use hydrosim::frame::{Direction, ForceComponent, Vec3};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
+
+mod added_mass;
+mod refit;
+pub use added_mass::AddedMassConfig;
+pub use refit::{RefitConfig, ReplacePolicy};
 
 /// What the manifest's `axis` and `direction` describe.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -61,41 +65,8 @@ pub struct BatchConfig {
     pub measured: Vec<ForceComponent>,
     /// How the coefficient file's added mass is computed, and on which hull.
     pub added_mass: AddedMassConfig,
-}
-
-/// `[added_mass]`: the method, its panel count and the hull.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct AddedMassConfig {
-    /// `"panel"` (default: the potential-flow panel method) or `"strip-theory"`.
-    pub method: AddedMassMethod,
-    /// Meridian panels of the panel method (default 400); the file also records the
-    /// solution at half as many.
-    pub panels: usize,
-    /// A hull TOML (`name` and `[[piece]]` tables), relative to the batch folder; absent: the
-    /// report's cylinder, 1.2 m x 0.1375 m with flat ends.
-    pub hull: Option<String>,
-}
-
-impl Default for AddedMassConfig {
-    fn default() -> Self {
-        let s = AddedMassSettings::default();
-        AddedMassConfig {
-            method: s.method,
-            panels: s.panels,
-            hull: None,
-        }
-    }
-}
-
-impl AddedMassConfig {
-    /// The method and panel count.
-    pub fn settings(&self) -> AddedMassSettings {
-        AddedMassSettings {
-            method: self.method,
-            panels: self.panels,
-        }
-    }
+    /// How `hydrofit refit` treats this batch's repeats of a previous file's cases.
+    pub refit: RefitConfig,
 }
 
 impl Default for BatchConfig {
@@ -112,6 +83,7 @@ impl Default for BatchConfig {
             fit: FitConfig::default(),
             measured: ForceComponent::ALL.to_vec(),
             added_mass: AddedMassConfig::default(),
+            refit: RefitConfig::default(),
         }
     }
 }
