@@ -151,6 +151,55 @@ fn main() {
         big_fit * 1e3,
         big_fit / small_fit
     );
+    cache_figures(&example, &big);
+}
+
+/// `hydrofit fit` (the command, as a user runs it) of a batch, first with an empty cache and
+/// then again with the cache it wrote: seconds of each, the median of three.
+fn fit_twice(batch: &Path) -> (f64, f64) {
+    let tmp = std::env::temp_dir().join("hydrofit-bench-cache");
+    let run = |cache: &Path| {
+        let t = Instant::now();
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_hydrofit"))
+            .arg("--quiet")
+            .arg("--cache-dir")
+            .arg(cache)
+            .arg("fit")
+            .arg(batch)
+            .arg("--allow-partial")
+            .arg("-o")
+            .arg(tmp.join("out/c.json"))
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        t.elapsed().as_secs_f64()
+    };
+    let (mut first, mut second) = (Vec::new(), Vec::new());
+    for k in 0..3 {
+        let cache = tmp.join(format!("cache{k}"));
+        let _ = std::fs::remove_dir_all(&cache);
+        first.push(run(&cache));
+        second.push(run(&cache));
+    }
+    let median = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[1]
+    };
+    let _ = std::fs::remove_dir_all(&tmp);
+    (median(first), median(second))
+}
+
+/// The cache: a second `hydrofit fit` of an unchanged batch against the first.
+fn cache_figures(example: &Path, big: &Path) {
+    for (name, b) in [("example (120 runs)", example), ("1,200-run batch", big)] {
+        let (first, second) = fit_twice(b);
+        println!(
+            "hydrofit fit of the {name}: first {:.1} ms, second (cached) {:.1} ms, ratio {:.1}",
+            first * 1e3,
+            second * 1e3,
+            first / second
+        );
+    }
 }
 
 /// The manoeuvring fit alone (against the single-axis file of `single`) on the 60 combined

@@ -10,7 +10,7 @@ use std::process::Command;
 
 use crate::outputs::snapshot as files;
 
-fn copy_tree(from: &Path, to: &Path) {
+pub fn copy_tree(from: &Path, to: &Path) {
     for (rel, bytes) in files(from) {
         let p = to.join(rel);
         std::fs::create_dir_all(p.parent().unwrap()).unwrap();

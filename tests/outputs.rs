@@ -16,6 +16,11 @@ pub(crate) fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
             let p = e.path();
             let t = std::fs::symlink_metadata(&p).unwrap().file_type();
             if t.is_dir() {
+                // The cache is not an output: a failed command may leave entries there, each
+                // whole and checked before use (tests/cache.rs).
+                if p.file_name().is_some_and(|n| n == ".hydrofit-cache") {
+                    continue;
+                }
                 stack.push(p);
             } else {
                 let bytes = if t.is_file() {

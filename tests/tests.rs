@@ -3,6 +3,7 @@
 mod architecture;
 mod bad_inputs;
 mod batch;
+mod cache;
 mod captive;
 mod cli;
 mod commit;

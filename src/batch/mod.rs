@@ -6,6 +6,7 @@
 //! report's moment centre C to CO: `M_CO = M_C + (r_C - r_CO) x F` with `r_CO = 0`. The body
 //! velocity relative to the water is minus the inflow (unless the manifest gives it directly).
 
+pub mod cache;
 pub mod columns;
 pub mod config;
 pub mod convergence;
@@ -75,8 +76,13 @@ pub fn load(dir: &Path) -> Result<Batch> {
 }
 
 /// [`load`], accepting missing runs when `allow_partial` is set (as `[grid] allow_partial`
-/// in `batch.toml` does).
+/// in `batch.toml` does), through the cache the command line chose ([`cache::dir`]).
 pub fn load_with(dir: &Path, allow_partial: bool) -> Result<Batch> {
+    load_in(dir, allow_partial, cache::dir().as_deref())
+}
+
+/// [`load_with`] through the cache folder `cache_dir` (`None`: every run parsed).
+pub fn load_in(dir: &Path, allow_partial: bool, cache_dir: Option<&Path>) -> Result<Batch> {
     let toml_path = dir.join("batch.toml");
     let mut meta_inputs = Vec::new();
     let mut config = if toml_path.is_file() {
@@ -133,7 +139,7 @@ pub fn load_with(dir: &Path, allow_partial: bool) -> Result<Batch> {
     let samples = cases
         .into_iter()
         .map(|c| {
-            let s = extract::extract(dir, c, &config, &frame, &mut index, z_trend);
+            let s = extract_cached(dir, c, &config, &frame, &mut index, z_trend, cache_dir);
             bar.tick();
             s
         })
@@ -147,6 +153,31 @@ pub fn load_with(dir: &Path, allow_partial: bool) -> Result<Batch> {
         grid,
         hull,
     })
+}
+
+/// One run's sample from the cache when it holds a trusted entry for the run's key, else
+/// extracted from its files (and stored).
+fn extract_cached(
+    dir: &Path,
+    case: Case,
+    config: &BatchConfig,
+    frame: &frame::FrameMap,
+    index: &mut DirIndex,
+    z_trend: f64,
+    cache_dir: Option<&Path>,
+) -> Result<Sample> {
+    let Some(cdir) = cache_dir else {
+        cache::count_parse();
+        return extract::extract(dir, case, config, frame, index, z_trend);
+    };
+    let key = cache::key(dir, &case, config, index)?;
+    if let Some(s) = cache::get(cdir, &key, &case) {
+        return Ok(s);
+    }
+    cache::count_parse();
+    let s = extract::extract(dir, case, config, frame, index, z_trend)?;
+    cache::put(cdir, &key, &s);
+    Ok(s)
 }
 
 /// Compare the manifest with the expected grid.

@@ -7,11 +7,12 @@ use super::manifest::Case;
 use crate::error::{Error, Result};
 use hydrosim::coefficients::UncertaintyBasis;
 use hydrosim::frame::Vec3;
+use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::path::Path;
 
 /// The format of a run's (first) file.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 pub enum RunFormat {
     /// A report-definition file (`*.out`), with its continuation files.
     ReportFile,
@@ -36,7 +37,7 @@ impl RunFormat {
 }
 
 /// How a run's convergence came out.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
 pub enum Status {
     /// Used: every component's value is known to within the tolerance (rule `mser`) or
     /// steady over the window (rule `fixed-window`).
@@ -66,7 +67,7 @@ impl Status {
 }
 
 /// One input file with its SHA-256 (hex).
-#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
 pub struct InputFile {
     /// Path relative to the batch folder, `/`-separated.
     pub file: String,

@@ -34,6 +34,13 @@ pub struct Cli {
     /// No progress bars (they are drawn on stderr only when it is a terminal).
     #[arg(long, global = true)]
     pub quiet: bool,
+    /// Parse every run and fit every batch afresh: neither read nor write the cache.
+    #[arg(long, global = true)]
+    pub no_cache: bool,
+    /// The cache of extracted runs and fits (keyed by the files' SHA-256, the settings and
+    /// the build; an entry that is not trusted is ignored and rewritten).
+    #[arg(long, global = true, default_value = ".hydrofit-cache")]
+    pub cache_dir: std::path::PathBuf,
     /// The command to run.
     #[command(subcommand)]
     pub command: Command,
@@ -128,6 +135,7 @@ pub fn run(cli: Cli) -> ExitCode {
     // it succeeds. `run` is a sequence of jobs, each atomic, whose later steps read what the
     // earlier ones wrote. Every command refuses to write over what it reads.
     crate::progress::set_quiet(cli.quiet);
+    crate::batch::cache::set_dir((!cli.no_cache).then(|| cli.cache_dir.clone()));
     let defer = !matches!(cli.command, Command::Run(_));
     match crate::io::guarded(defer, || cli.command.run()) {
         Ok(()) => ExitCode::SUCCESS,

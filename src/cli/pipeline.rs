@@ -118,7 +118,7 @@ fn ingest(dir: &Path, out: &Path, allow_partial: bool) -> crate::Result<Batch> {
 }
 
 fn fit(b: &Batch, coef: &Path, report_dir: &Path, plots: Option<&Path>) -> crate::Result<()> {
-    let (file, sum) = crate::fit::fit_batch(b)?;
+    let (file, sum) = crate::fit::cache::fit_cached(b)?;
     write_fit(b, &file, &sum, coef, report_dir, plots)
 }
 

@@ -15,7 +15,7 @@ use hydrosim::frame::{Direction, ForceComponent, VelocityAxis};
 use std::collections::BTreeMap;
 
 /// What a fit of a batch produced, besides the file.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
 pub struct FitSummary {
     /// Rudder angle and axis combinations with no usable run in either direction.
     pub missing: Vec<String>,

@@ -21,6 +21,7 @@
 
 pub mod assemble;
 pub mod batch;
+pub mod cache;
 pub mod config;
 pub mod estimate;
 pub mod manoeuvring;

@@ -12,6 +12,7 @@
 pub mod force_report;
 mod names;
 pub mod report_file;
+mod rows;
 pub mod xy;
 
 use crate::error::{read_text, text_from_bytes, Error, ErrorKind, Result};

@@ -13,7 +13,8 @@
 //! later row wins), a truncated last row (dropped and reported), CRLF line ends.
 
 use super::names::quoted_names;
-use crate::error::{parse_f64, Error, ErrorKind, Result};
+use super::rows::{ParsedRows, RowParser, RowSpec};
+use crate::error::{Error, ErrorKind, Result};
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -103,39 +104,22 @@ impl ReportFile {
 /// Parse the text of a report-definition file.
 pub fn parse(text: &str, path: &Path) -> Result<ReportFile> {
     // (line number, trimmed content) of the non-blank lines; `lines()` strips `\n` and `\r\n`.
-    let lines: Vec<(usize, &str)> = text
+    let mut lines = text
         .lines()
         .enumerate()
         .map(|(i, l)| (i + 1, l.trim()))
-        .filter(|(_, l)| !l.is_empty())
-        .collect();
-    let h = parse_header(&lines, path)?;
-    let data = &lines[h.data_start.min(lines.len())..];
-    let r = parse_rows(data, &h, path, text.ends_with('\n'))?;
-    let columns: Vec<String> = if h.time_index {
-        std::iter::once("flow-time".to_string())
-            .chain(h.names[1..].iter().cloned())
-            .collect()
-    } else {
-        h.names[1..].to_vec()
-    };
-    let mut index = Vec::with_capacity(r.rows.len());
-    let mut values = vec![Vec::with_capacity(r.rows.len()); columns.len()];
-    for (k, row) in r.rows {
-        index.push(k);
-        for (c, v) in row.into_iter().enumerate() {
-            values[c].push(v);
-        }
+        .filter(|(_, l)| !l.is_empty());
+    let head: Vec<(usize, &str)> = lines.by_ref().take(3).collect();
+    let h = parse_header(&head, path)?;
+    let spec = h.spec();
+    let mut rows = RowParser::new(&spec, path);
+    for &(ln, line) in head.iter().skip(h.data_start) {
+        rows.push(ln, line)?;
     }
-    Ok(ReportFile {
-        title: h.title,
-        index_name: h.names[0].clone(),
-        columns,
-        index,
-        values,
-        truncated_line: r.truncated_line,
-        duplicates_replaced: r.duplicates,
-    })
+    for (ln, line) in lines {
+        rows.push(ln, line)?;
+    }
+    Ok(h.file(rows.finish(text.ends_with('\n'))?))
 }
 
 /// The header of a report file: its title, the column names (the index first) and where
@@ -146,6 +130,36 @@ struct Header {
     data_start: usize,
     /// The index is the flow time, s (a real number), not a step count.
     time_index: bool,
+}
+
+impl Header {
+    /// What the data rows are.
+    fn spec(&self) -> RowSpec {
+        RowSpec {
+            names: self.names.clone(),
+            time_index: self.time_index,
+        }
+    }
+
+    /// The file from its header and rows.
+    fn file(self, r: ParsedRows) -> ReportFile {
+        let columns: Vec<String> = if self.time_index {
+            std::iter::once("flow-time".to_string())
+                .chain(self.names[1..].iter().cloned())
+                .collect()
+        } else {
+            self.names[1..].to_vec()
+        };
+        ReportFile {
+            title: self.title,
+            index_name: self.names[0].clone(),
+            columns,
+            index: r.keys,
+            values: r.values,
+            truncated_line: r.truncated_line,
+            duplicates_replaced: r.duplicates,
+        }
+    }
 }
 
 /// Title line, quoted header line and (optionally) the parenthesised column list.
@@ -221,110 +235,4 @@ fn parse_header(lines: &[(usize, &str)], path: &Path) -> Result<Header> {
         data_start,
         time_index,
     })
-}
-
-/// The data rows by index (a repeated index replaces the earlier row), how many were
-/// replaced, and the line of a truncated last row.
-struct Rows {
-    rows: BTreeMap<i64, Vec<f64>>,
-    duplicates: usize,
-    truncated_line: Option<usize>,
-}
-
-/// The data lines after the header; `names` are the columns, the index first.
-fn parse_rows(
-    data: &[(usize, &str)],
-    h: &Header,
-    path: &Path,
-    ends_with_newline: bool,
-) -> Result<Rows> {
-    let names = &h.names;
-    let nfield = names.len();
-    let mut rows: BTreeMap<i64, Vec<f64>> = BTreeMap::new();
-    let mut duplicates = 0;
-    let mut truncated_line = None;
-    for (k, &(ln, line)) in data.iter().enumerate() {
-        let is_last = k + 1 == data.len();
-        let fields: Vec<&str> = line.split_whitespace().collect();
-        if fields.len() > nfield {
-            return Err(Error::format(
-                path,
-                Some(ln),
-                format!(
-                    "expected {nfield} fields ({}), found {}",
-                    names.join(", "),
-                    fields.len()
-                ),
-            ));
-        }
-        if fields.len() < nfield {
-            if is_last {
-                truncated_line = Some(ln);
-                break;
-            }
-            return Err(Error::format(
-                path,
-                Some(ln),
-                format!("expected {nfield} fields, found {}", fields.len()),
-            ));
-        }
-        let parsed: Result<Vec<f64>> = fields.iter().map(|f| parse_f64(f, path, ln)).collect();
-        let parsed = match parsed {
-            Ok(p) => p,
-            // A partially written number on an unterminated last line is a truncation.
-            Err(e)
-                if is_last
-                    && !ends_with_newline
-                    && matches!(e.kind, ErrorKind::NotANumber { .. }) =>
-            {
-                truncated_line = Some(ln);
-                break;
-            }
-            Err(e) => return Err(e),
-        };
-        let key = row_key(parsed[0], fields[0], h, path, ln)?;
-        let row = if h.time_index {
-            parsed
-        } else {
-            parsed[1..].to_vec()
-        };
-        if rows.insert(key, row).is_some() {
-            duplicates += 1;
-        }
-    }
-    Ok(Rows {
-        rows,
-        duplicates,
-        truncated_line,
-    })
-}
-
-/// The ordering key of a row whose first field (`field`, parsed `idx`) is its index: the
-/// iteration or time step, or for a flow-time index the time's bits (non-negative floats
-/// order as their bits, so the rows stay in time order and a repeated time replaces the
-/// earlier row, as a repeated step does).
-fn row_key(idx: f64, field: &str, h: &Header, path: &Path, ln: usize) -> Result<i64> {
-    let index_name = &h.names[0];
-    if h.time_index {
-        if !(idx.is_finite() && idx >= 0.0) {
-            return Err(Error::format(
-                path,
-                Some(ln),
-                format!(
-                    "expected a non-negative {index_name} (s) in the first field, found '{field}'"
-                ),
-            ));
-        }
-        return Ok((idx + 0.0).to_bits() as i64);
-    }
-    if idx < 0.0 || idx.fract() != 0.0 || idx > 1e15 {
-        return Err(Error::format(
-            path,
-            Some(ln),
-            format!(
-                "expected a whole non-negative {index_name} in the first field, found '{field}'"
-            ),
-        ));
-    }
-    Ok(idx as i64)
 }

@@ -47,7 +47,7 @@ pub enum WindowRule {
 }
 
 /// Window statistics of one component. Values in the component's unit (N or N m).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct WindowStats {
     /// Mean over the window: the converged value.
     pub mean: f64,

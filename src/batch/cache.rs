@@ -1,0 +1,208 @@
+//! The cache of extracted runs (`.hydrofit-cache/` in the working folder, which `.gitignore`
+//! lists): a run whose files, case and reading settings are unchanged is not parsed again.
+//!
+//! A run's key is the SHA-256 of the build's source hash (`build.rs`), the cache format, the
+//! settings that affect reading and extraction (`velocity`, `[frame]`, `[moments]`,
+//! `[columns]`, `[convergence]`, `[forces]`, `measured`), the case (rudder angle, axis,
+//! direction, speed, combined motion) and every file the run may read (its files and their
+//! continuation files) by name and SHA-256. The entry holds the extracted values (the whole
+//! `Sample` but its case); the parsed histories are not kept, since nothing after the
+//! extraction reads them. An entry is JSON with its key and the SHA-256 of its payload: one
+//! that does not parse, names another key or fails its checksum is ignored and rewritten,
+//! never trusted. Writes go to a unique temporary name and are renamed, so concurrent
+//! commands never read half an entry; a failed write only loses the entry.
+
+use super::config::BatchConfig;
+use super::convergence::WindowStats;
+use super::files::DirIndex;
+use super::manifest::Case;
+use super::sample::{sha256_hex, InputFile, RunFormat, Sample, Status};
+use crate::error::{Error, Result};
+use hydrosim::frame::Vec3;
+use serde::{Deserialize, Serialize};
+use std::cell::Cell;
+use std::path::{Path, PathBuf};
+use std::sync::RwLock;
+
+/// The schema of an entry.
+const SCHEMA: &str = "hydrofit.cache";
+/// Bumped when an entry's payload changes shape.
+const FORMAT: u32 = 1;
+/// The source identity of this build.
+pub const SOURCE_HASH: &str = env!("HYDROFIT_SOURCE_HASH");
+
+/// Where the commands keep the cache (`None`: off). The command line sets it.
+static DIR: RwLock<Option<PathBuf>> = RwLock::new(None);
+
+thread_local! {
+    static PARSES: Cell<usize> = const { Cell::new(0) };
+}
+
+/// Use `dir` as the cache of the commands that follow (`None`: no cache).
+pub fn set_dir(dir: Option<PathBuf>) {
+    if let Ok(mut d) = DIR.write() {
+        *d = dir;
+    }
+}
+
+/// The cache folder in use, if any.
+pub fn dir() -> Option<PathBuf> {
+    DIR.read().ok().and_then(|d| d.clone())
+}
+
+/// Runs parsed (extracted from their files, not read from the cache) on this thread so far.
+pub fn parses() -> usize {
+    PARSES.with(Cell::get)
+}
+
+/// Count one parse.
+pub(super) fn count_parse() {
+    PARSES.with(|p| p.set(p.get() + 1));
+}
+
+/// An entry on disk.
+#[derive(Serialize, Deserialize)]
+struct Entry {
+    schema: String,
+    key: String,
+    sha256: String,
+    payload: String,
+}
+
+/// Read the payload stored under `key` in `dir`; `None` when absent or not to be trusted.
+pub fn read_entry(dir: &Path, key: &str) -> Option<String> {
+    let text = std::fs::read_to_string(dir.join(format!("{key}.json"))).ok()?;
+    let e: Entry = serde_json::from_str(&text).ok()?;
+    (e.schema == SCHEMA && e.key == key && sha256_hex(e.payload.as_bytes()) == e.sha256)
+        .then_some(e.payload)
+}
+
+/// Store `payload` under `key` in `dir` (best effort).
+pub fn write_entry(dir: &Path, key: &str, payload: String) {
+    static COUNTER: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let e = Entry {
+        schema: SCHEMA.into(),
+        key: key.into(),
+        sha256: sha256_hex(payload.as_bytes()),
+        payload,
+    };
+    let Ok(text) = serde_json::to_string(&e) else {
+        return;
+    };
+    let n = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let tmp = dir.join(format!(".{key}.{}.{n}.tmp", std::process::id()));
+    if std::fs::create_dir_all(dir).is_ok()
+        && std::fs::write(&tmp, text).is_ok()
+        && std::fs::rename(&tmp, dir.join(format!("{key}.json"))).is_err()
+    {
+        let _ = std::fs::remove_file(&tmp);
+    }
+}
+
+/// What the cache keeps of a run: its sample but the case.
+#[derive(Serialize, Deserialize)]
+struct Extracted {
+    format: RunFormat,
+    inputs: Vec<InputFile>,
+    velocity: Vec3,
+    rates: Vec3,
+    tau: [f64; 6],
+    uncertainty: [f64; 6],
+    precision: [f64; 6],
+    measured: [bool; 6],
+    stats: [WindowStats; 6],
+    rel_half_range: f64,
+    rel_drift: f64,
+    rel_uncertainty: f64,
+    status: Status,
+    notes: Vec<String>,
+}
+
+/// The key of a run (see the module's comment); reads and hashes its files.
+pub(super) fn key(
+    dir: &Path,
+    case: &Case,
+    cfg: &BatchConfig,
+    index: &mut DirIndex,
+) -> Result<String> {
+    let mut files = Vec::new();
+    for p in &case.files {
+        files.push(p.clone());
+        files.extend(index.continuation_files(p));
+    }
+    let mut hashed = Vec::new();
+    for p in &files {
+        let bytes = std::fs::read(p).map_err(|e| Error::io(p, e))?;
+        crate::io::note_input(p);
+        let rel = p
+            .strip_prefix(dir)
+            .unwrap_or(p)
+            .to_string_lossy()
+            .into_owned();
+        hashed.push((rel, sha256_hex(&bytes)));
+    }
+    let m = &case.motion;
+    let k = serde_json::json!({
+        "source": SOURCE_HASH,
+        "format": FORMAT,
+        "settings": {
+            "velocity": cfg.velocity,
+            "frame": cfg.frame,
+            "moments": cfg.moments,
+            "columns": cfg.columns,
+            "convergence": cfg.convergence,
+            "forces": cfg.forces,
+            "measured": cfg.measured,
+        },
+        "case": [case.rudder_deg, case.axis.index() as f64, case.direction.sign(), case.speed_mps,
+                 m.drift_deg, m.attack_deg, m.yaw_rate_rad_s, m.pitch_rate_rad_s],
+        "files": hashed,
+    });
+    Ok(sha256_hex(k.to_string().as_bytes()))
+}
+
+/// The cached sample of `case` under `key`, if there is a trusted one.
+pub(super) fn get(dir: &Path, key: &str, case: &Case) -> Option<Sample> {
+    let x: Extracted = serde_json::from_str(&read_entry(dir, key)?).ok()?;
+    Some(Sample {
+        case: case.clone(),
+        format: x.format,
+        inputs: x.inputs,
+        velocity: x.velocity,
+        rates: x.rates,
+        tau: x.tau,
+        uncertainty: x.uncertainty,
+        precision: x.precision,
+        measured: x.measured,
+        stats: x.stats,
+        rel_half_range: x.rel_half_range,
+        rel_drift: x.rel_drift,
+        rel_uncertainty: x.rel_uncertainty,
+        status: x.status,
+        notes: x.notes,
+        origin: None,
+    })
+}
+
+/// Store a run's sample under `key`.
+pub(super) fn put(dir: &Path, key: &str, s: &Sample) {
+    let x = Extracted {
+        format: s.format,
+        inputs: s.inputs.clone(),
+        velocity: s.velocity,
+        rates: s.rates,
+        tau: s.tau,
+        uncertainty: s.uncertainty,
+        precision: s.precision,
+        measured: s.measured,
+        stats: s.stats,
+        rel_half_range: s.rel_half_range,
+        rel_drift: s.rel_drift,
+        rel_uncertainty: s.rel_uncertainty,
+        status: s.status,
+        notes: s.notes.clone(),
+    };
+    if let Ok(text) = serde_json::to_string(&x) {
+        write_entry(dir, key, text);
+    }
+}

@@ -1,0 +1,118 @@
+//! The cache of extracted runs and fits: a second read of an unchanged batch parses
+//! nothing, a changed file is parsed again, an entry that is corrupted, tampered with or
+//! stored under another key is ignored and rewritten, and a cached fit writes the same bytes
+//! as a fresh one.
+
+use crate::commit::copy_tree;
+use crate::root;
+use hydrofit::batch::{self, cache};
+use std::path::Path;
+use std::process::Command;
+
+/// Runs parsed by `f` (on this thread).
+fn parses(f: impl FnOnce()) -> usize {
+    let before = cache::parses();
+    f();
+    cache::parses() - before
+}
+
+#[test]
+fn the_cache_skips_unchanged_runs_parses_changed_ones_and_distrusts_bad_entries() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("example");
+    copy_tree(&root().join("cfd_results/example"), &dir);
+    let c = tmp.path().join("cache");
+    let load = || batch::load_in(&dir, false, Some(&c)).unwrap();
+    let fresh = batch::load_in(&dir, false, None).unwrap();
+    let mut first = None;
+    assert_eq!(parses(|| first = Some(load())), 120);
+    let mut second = None;
+    assert_eq!(parses(|| second = Some(load())), 0);
+    // Cached samples are the parsed ones, exactly.
+    assert_eq!(first.unwrap().samples, fresh.samples);
+    assert_eq!(second.unwrap().samples, fresh.samples);
+    // Entries: garbage, a payload changed without its checksum, another run's entry under
+    // this key. Each is ignored (the run parsed again) and rewritten.
+    let mut entries: Vec<_> = std::fs::read_dir(&c)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "json"))
+        .collect();
+    entries.sort();
+    assert_eq!(entries.len(), 120);
+    std::fs::write(&entries[0], "{ not json").unwrap();
+    let e1 = std::fs::read_to_string(&entries[1]).unwrap();
+    let tampered = e1.replacen("\\\"tau\\\":[", "\\\"tau\\\":[1", 1);
+    assert_ne!(tampered, e1);
+    std::fs::write(&entries[1], tampered).unwrap();
+    std::fs::copy(&entries[3], &entries[2]).unwrap();
+    let mut fourth = None;
+    assert_eq!(parses(|| fourth = Some(load())), 3);
+    assert_eq!(fourth.unwrap().samples, fresh.samples);
+    assert_eq!(parses(|| drop(load())), 0, "the bad entries were rewritten");
+    // One run's file changes in its last printed digit: that run alone is parsed again.
+    let run = dir.join("runs/r0_xpos_0.6-rfile.out");
+    let text = std::fs::read_to_string(&run).unwrap();
+    let last = text.trim_end().rsplit_once('\n').unwrap().1.to_string();
+    let changed = last.replacen('1', "2", 1);
+    assert_ne!(changed, last);
+    std::fs::write(&run, text.replacen(&last, &changed, 1)).unwrap();
+    let mut third = None;
+    assert_eq!(parses(|| third = Some(load())), 1);
+    let third = third.unwrap();
+    assert_eq!(
+        third.samples,
+        batch::load_in(&dir, false, None).unwrap().samples
+    );
+}
+
+#[test]
+fn a_cached_fit_writes_the_same_bytes_as_a_fresh_one() {
+    let tmp = tempfile::tempdir().unwrap();
+    let c = tmp.path().join("cache");
+    // The example, and a realistic campaign with single prints and combined-motion runs.
+    let campaign = tmp.path().join("campaign");
+    let opts = hydrofit::synth::SynthOptions {
+        manoeuvring: true,
+        realism: Some(hydrofit::synth::Realism {
+            single_print_every: 4,
+            ..hydrofit::synth::Realism::campaign()
+        }),
+        ..hydrofit::synth::SynthOptions::realistic(77)
+    };
+    hydrofit::synth::write_batch(&campaign, &opts).unwrap();
+    for (name, b) in [
+        ("example", root().join("cfd_results/example")),
+        ("campaign", campaign),
+    ] {
+        let fit = |cache: Option<&Path>, out: &str| {
+            let o = tmp.path().join(out);
+            let mut cmd = Command::new(env!("CARGO_BIN_EXE_hydrofit"));
+            cmd.arg("--quiet");
+            match cache {
+                Some(c) => cmd.arg("--cache-dir").arg(c),
+                None => cmd.arg("--no-cache"),
+            };
+            let r = cmd
+                .arg("fit")
+                .arg(&b)
+                .arg("-o")
+                .arg(o.join("c.json"))
+                .output()
+                .unwrap();
+            assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+            (
+                std::fs::read(o.join("c.json")).unwrap(),
+                std::fs::read(o.join("fit-report.md")).unwrap(),
+            )
+        };
+        let fresh = fit(None, &format!("{name}-fresh"));
+        let stored = fit(Some(&c), &format!("{name}-first"));
+        let cached = fit(Some(&c), &format!("{name}-second"));
+        assert!(fresh == stored, "{name}: the first cached fit differs");
+        assert!(
+            fresh == cached,
+            "{name}: the fit read from the cache differs"
+        );
+    }
+}
