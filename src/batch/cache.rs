@@ -118,6 +118,25 @@ struct Extracted {
     notes: Vec<String>,
 }
 
+/// SHA-256 (hex) of a file's bytes, read 1 MiB at a time (a 10^6-row history is never
+/// held whole for its key).
+fn sha256_of_file(p: &Path) -> Result<String> {
+    use sha2::Digest;
+    use std::io::Read;
+    let mut f = std::fs::File::open(p).map_err(|e| Error::io(p, e))?;
+    let mut h = sha2::Sha256::new();
+    let mut buf = vec![0u8; 1 << 20];
+    loop {
+        match f.read(&mut buf) {
+            Ok(0) => break,
+            Ok(n) => h.update(&buf[..n]),
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+            Err(e) => return Err(Error::io(p, e)),
+        }
+    }
+    Ok(h.finalize().iter().map(|b| format!("{b:02x}")).collect())
+}
+
 /// The key of a run (see the module's comment); reads and hashes its files.
 pub(super) fn key(
     dir: &Path,
@@ -132,14 +151,13 @@ pub(super) fn key(
     }
     let mut hashed = Vec::new();
     for p in &files {
-        let bytes = std::fs::read(p).map_err(|e| Error::io(p, e))?;
         crate::io::note_input(p);
         let rel = p
             .strip_prefix(dir)
             .unwrap_or(p)
             .to_string_lossy()
             .into_owned();
-        hashed.push((rel, sha256_hex(&bytes)));
+        hashed.push((rel, sha256_of_file(p)?));
     }
     let m = &case.motion;
     let k = serde_json::json!({

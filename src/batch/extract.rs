@@ -66,7 +66,7 @@ fn read_run(
 /// The window statistics of every needed CFD component and the raw values (window means,
 /// or the chosen print); whether the values are a history or force-report prints.
 fn windows(
-    h: &Histories,
+    h: &mut Histories,
     need: [bool; 6],
     cfg: &BatchConfig,
     path: &Path,
@@ -79,7 +79,9 @@ fn windows(
         if !need[c] {
             continue;
         }
-        let Some(hist) = &h.comps[c] else {
+        // Each history is dropped once its window is found: a run of 10^6 rows then holds
+        // fewer of them at a time.
+        let Some(hist) = h.comps[c].take() else {
             return Err(columns::missing_column(c, &h.seen, path));
         };
         if hist.prints {
@@ -115,8 +117,8 @@ pub(super) fn extract(
     z_trend: f64,
 ) -> Result<Sample> {
     let path = case.path.clone();
-    let (format, inputs, h) = read_run(dir, &case, cfg, index)?;
-    let (mut stats, raw, values) = windows(&h, needed_cfd(cfg, frame), cfg, &path)?;
+    let (format, inputs, mut h) = read_run(dir, &case, cfg, index)?;
+    let (mut stats, raw, values) = windows(&mut h, needed_cfd(cfg, frame), cfg, &path)?;
     let verdict = judge(&stats, values, cfg, z_trend);
     // Prints that oscillate beyond the tolerance are bounded per component by their own
     // range (`status_of`): pooling one component's oscillation into the others would bury

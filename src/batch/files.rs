@@ -10,7 +10,7 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 /// The file names of the folders of a batch, listed on first use.
-#[derive(Debug, Default)]
+#[derive(Debug, Default, Clone)]
 pub struct DirIndex {
     /// Folder -> its regular files' names, sorted.
     listed: HashMap<PathBuf, Vec<String>>,

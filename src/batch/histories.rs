@@ -7,18 +7,20 @@
 use super::columns::{self, COMPONENTS};
 use super::config::{BatchConfig, PrintChoice};
 use super::files::DirIndex;
-use super::sample::{hash_file, InputFile, RunFormat};
+use super::sample::{hash_file, input_file, InputFile, RunFormat};
 use crate::error::{Error, Result};
 use crate::fluent::{self, force_report::Total, BlockKind, FluentFile, ForceReport, ReportFile};
 use hydrosim::frame::Vec3;
+use sha2::Digest;
 use std::collections::BTreeMap;
 use std::path::Path;
 
 /// The history of one CFD component (fx .. mz, CFD frame) as one file gives it.
 #[derive(Debug, Clone, Default)]
 pub(super) struct History {
-    /// Iterations (or print numbers), ascending.
-    pub(super) x: Vec<f64>,
+    /// Iterations (or print numbers, or flow times), ascending; shared by the components of
+    /// a file.
+    pub(super) x: std::sync::Arc<[f64]>,
     /// Values, N or N m.
     pub(super) y: Vec<f64>,
     /// The value to use when it is not the window mean (force reports: the chosen print).
@@ -68,7 +70,41 @@ impl Histories {
     }
 }
 
-fn from_report(rf: &ReportFile, cfg: &BatchConfig, file: usize, path: &Path) -> Result<Histories> {
+/// Each component's values from its columns (`cols_of[comp]`, indices into the file's
+/// columns) from row `start`: summed where it has several, and a column only one component
+/// reads is moved out of the file, not copied (a history of 10^6 rows is then held once).
+fn component_values(rf: &mut ReportFile, cols_of: &[Vec<usize>], start: usize) -> Vec<Vec<f64>> {
+    let mut readers = vec![0usize; rf.values.len()];
+    for &c in cols_of.iter().flatten() {
+        readers[c] += 1;
+    }
+    let len = rf.index.len() - start;
+    cols_of
+        .iter()
+        .map(|cols| match cols[..] {
+            [] => Vec::new(),
+            [c] if readers[c] == 1 && start == 0 => std::mem::take(&mut rf.values[c]),
+            _ => {
+                let mut y = vec![0.0; len];
+                for &c in cols {
+                    for (acc, v) in y.iter_mut().zip(&rf.values[c][start..]) {
+                        *acc += v;
+                    }
+                }
+                y
+            }
+        })
+        .collect()
+}
+
+/// The histories of a report file's components (columns found by name, summed where a
+/// component has several), x the flow time when the file has it, else the index.
+fn from_report(
+    mut rf: ReportFile,
+    cfg: &BatchConfig,
+    file: usize,
+    path: &Path,
+) -> Result<Histories> {
     let candidates: Vec<String> = rf
         .columns
         .iter()
@@ -87,29 +123,32 @@ fn from_report(rf: &ReportFile, cfg: &BatchConfig, file: usize, path: &Path) -> 
     }
     // A transient run's history is in flow time when the file has it: the trend and the
     // decay fit are then least squares in time, right for unequal time steps.
-    let x: Vec<f64> = match rf
+    let x: std::sync::Arc<[f64]> = match rf
         .columns
         .iter()
         .position(|c| c.eq_ignore_ascii_case("flow-time"))
     {
-        Some(t) => rf.values[t][start..].to_vec(),
-        None => rf.index[start..].iter().map(|&k| k as f64).collect(),
+        Some(t) => rf.values[t][start..].into(),
+        None => rf.index[start..]
+            .iter()
+            .map(|&k| k as f64)
+            .collect::<Vec<_>>()
+            .into(),
     };
     let mut h = Histories {
         seen: candidates.clone(),
         ..Histories::default()
     };
+    let cols_of: Vec<Vec<usize>> = map
+        .iter()
+        .map(|cols| cols.iter().map(|&ci| col_of(&candidates[ci])).collect())
+        .collect();
+    let mut ys = component_values(&mut rf, &cols_of, start);
     for (comp, cols) in map.iter().enumerate() {
         if cols.is_empty() {
             continue;
         }
-        let mut y = vec![0.0; x.len()];
-        for &ci in cols {
-            let c = col_of(&candidates[ci]);
-            for (acc, v) in y.iter_mut().zip(&rf.values[c][start..]) {
-                *acc += v;
-            }
-        }
+        let y = std::mem::take(&mut ys[comp]);
         h.comps[comp] = Some(History {
             x: x.clone(),
             y,
@@ -164,7 +203,7 @@ fn from_xy(xy: &fluent::XyFile, cfg: &BatchConfig, file: usize, path: &Path) -> 
             pts.insert(key, (a, b));
         }
         h.comps[comp] = Some(History {
-            x: pts.values().map(|p| p.0).collect(),
+            x: pts.values().map(|p| p.0).collect::<Vec<_>>().into(),
             y: pts.values().map(|p| p.1).collect(),
             file,
             ..History::default()
@@ -310,7 +349,7 @@ fn prints_of(v: &[Vec3], cfg: &BatchConfig, file: usize) -> [History; 3] {
         PrintChoice::Last => (n - 1, n - k..n),
         PrintChoice::First => (0, 0..k),
     };
-    let x: Vec<f64> = range.clone().map(|i| i as f64).collect();
+    let x: std::sync::Arc<[f64]> = range.clone().map(|i| i as f64).collect::<Vec<_>>().into();
     std::array::from_fn(|c| History {
         x: x.clone(),
         y: range.clone().map(|i| v[i][c]).collect(),
@@ -362,6 +401,43 @@ fn from_force_report(
     Ok(h)
 }
 
+/// A report file and its continuation files, each read in chunks and hashed as it is read
+/// (the text never whole in memory).
+fn read_report_part(
+    dir: &Path,
+    path: &Path,
+    file: usize,
+    cfg: &BatchConfig,
+    index: &mut DirIndex,
+    inputs: &mut Vec<InputFile>,
+) -> Result<(RunFormat, Histories)> {
+    let read = |p: &Path, inputs: &mut Vec<InputFile>| -> Result<ReportFile> {
+        let mut h = sha2::Sha256::new();
+        let r = fluent::report_file::read_chunked(p, |b| h.update(b))?;
+        inputs.push(input_file(dir, p, &h.finalize()));
+        Ok(r)
+    };
+    let mut parts = vec![read(path, inputs)?];
+    let conts = index.continuation_files(path);
+    for p in &conts {
+        if !fluent::report_file::starts_as_report_file(p) {
+            return Err(Error::format(
+                p,
+                None,
+                "continuation file is not a report file like its first part",
+            ));
+        }
+        parts.push(read(p, inputs)?);
+    }
+    let merged = ReportFile::merge(parts, path)?;
+    let mut h = from_report(merged, cfg, file, path)?;
+    if !conts.is_empty() {
+        h.notes
+            .push(format!("joined {} continuation file(s)", conts.len()));
+    }
+    Ok((RunFormat::ReportFile, h))
+}
+
 /// Read one file of a run (a report file joined with its continuation files, an XY file
 /// or a force report) into the histories it holds.
 pub(super) fn read_part(
@@ -372,31 +448,16 @@ pub(super) fn read_part(
     index: &mut DirIndex,
     inputs: &mut Vec<InputFile>,
 ) -> Result<(RunFormat, Histories)> {
+    if fluent::report_file::starts_as_report_file(path) {
+        return read_report_part(dir, path, file, cfg, index, inputs);
+    }
     inputs.push(hash_file(dir, path)?);
     Ok(match fluent::read(path)? {
-        FluentFile::Report(first) => {
-            let conts = index.continuation_files(path);
-            let mut parts = vec![first];
-            for p in &conts {
-                match fluent::read(p)? {
-                    FluentFile::Report(r) => parts.push(r),
-                    _ => {
-                        return Err(Error::format(
-                            p,
-                            None,
-                            "continuation file is not a report file like its first part",
-                        ))
-                    }
-                }
-                inputs.push(hash_file(dir, p)?);
-            }
-            let merged = ReportFile::merge(parts, path)?;
-            let mut h = from_report(&merged, cfg, file, path)?;
-            if !conts.is_empty() {
-                h.notes
-                    .push(format!("joined {} continuation file(s)", conts.len()));
-            }
-            (RunFormat::ReportFile, h)
+        FluentFile::Report(_) => {
+            // A report file whose first line lies beyond the first MiB: read it again, in
+            // chunks, as every report file is.
+            inputs.pop();
+            return read_report_part(dir, path, file, cfg, index, inputs);
         }
         FluentFile::Xy(xy) => (RunFormat::Xy, from_xy(&xy, cfg, file, path)?),
         FluentFile::Forces(fr) => (

@@ -135,16 +135,14 @@ pub fn load_in(dir: &Path, allow_partial: bool, cache_dir: Option<&Path>) -> Res
     };
     // The trend test's critical value (normal, two-sided), once for the batch.
     let z_trend = crate::stats::t_critical(config.convergence.trend_alpha, 1e6);
-    let bar = crate::progress::Progress::new("ingest", cases.len(), "runs");
-    let samples = cases
-        .into_iter()
-        .map(|c| {
-            let s = extract_cached(dir, c, &config, &frame, &mut index, z_trend, cache_dir);
-            bar.tick();
-            s
-        })
-        .collect::<Result<Vec<_>>>()?;
-    bar.finish();
+    let how = Extraction {
+        dir,
+        config: &config,
+        frame: &frame,
+        z_trend,
+        cache_dir,
+    };
+    let samples = extract_all(&cases, &how, &index)?;
     Ok(Batch {
         dir: dir.to_path_buf(),
         config,
@@ -155,29 +153,84 @@ pub fn load_in(dir: &Path, allow_partial: bool, cache_dir: Option<&Path>) -> Res
     })
 }
 
-/// One run's sample from the cache when it holds a trusted entry for the run's key, else
-/// extracted from its files (and stored).
-fn extract_cached(
-    dir: &Path,
-    case: Case,
-    config: &BatchConfig,
-    frame: &frame::FrameMap,
-    index: &mut DirIndex,
+/// What extracting a batch's runs shares.
+struct Extraction<'a> {
+    dir: &'a Path,
+    config: &'a BatchConfig,
+    frame: &'a frame::FrameMap,
     z_trend: f64,
-    cache_dir: Option<&Path>,
-) -> Result<Sample> {
+    cache_dir: Option<&'a Path>,
+}
+
+/// Every run's sample, in manifest order, over the cores (each run on its own, so the
+/// samples do not depend on the thread count; each thread with its own copy of the folder
+/// index): at most one run per thread in flight, so memory is bounded by the threads, not
+/// the batch. The first failing run in manifest order is the error. The runs' files are
+/// noted as inputs of the command here, on the command's thread.
+fn extract_all(cases: &[Case], how: &Extraction, index: &DirIndex) -> Result<Vec<Sample>> {
+    let threads = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .clamp(1, cases.len().max(1));
+    let bar = crate::progress::Progress::new("ingest", cases.len(), "runs");
+    let mut done: Vec<(usize, Result<(Sample, bool)>)> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..threads)
+            .map(|t| {
+                let (mut index, bar) = (index.clone(), &bar);
+                scope.spawn(move || {
+                    let mine = cases.iter().enumerate().skip(t).step_by(threads);
+                    mine.map(|(k, c)| {
+                        let r = extract_cached(c.clone(), how, &mut index);
+                        bar.tick();
+                        (k, r)
+                    })
+                    .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().expect("an extraction thread panicked"))
+            .collect()
+    });
+    bar.finish();
+    done.sort_by_key(|(k, _)| *k);
+    let mut samples = Vec::with_capacity(done.len());
+    for (_, r) in done {
+        let (s, parsed) = r?;
+        if parsed {
+            cache::count_parse();
+        }
+        for i in &s.inputs {
+            crate::io::note_input(&how.dir.join(&i.file));
+        }
+        samples.push(s);
+    }
+    Ok(samples)
+}
+
+/// One run's sample from the cache when it holds a trusted entry for the run's key, else
+/// extracted from its files (and stored); whether it was parsed.
+fn extract_cached(case: Case, how: &Extraction, index: &mut DirIndex) -> Result<(Sample, bool)> {
+    let Extraction {
+        dir,
+        config,
+        frame,
+        z_trend,
+        cache_dir,
+    } = *how;
     let Some(cdir) = cache_dir else {
-        cache::count_parse();
-        return extract::extract(dir, case, config, frame, index, z_trend);
+        return Ok((
+            extract::extract(dir, case, config, frame, index, z_trend)?,
+            true,
+        ));
     };
     let key = cache::key(dir, &case, config, index)?;
     if let Some(s) = cache::get(cdir, &key, &case) {
-        return Ok(s);
+        return Ok((s, false));
     }
-    cache::count_parse();
     let s = extract::extract(dir, case, config, frame, index, z_trend)?;
     cache::put(cdir, &key, &s);
-    Ok(s)
+    Ok((s, true))
 }
 
 /// Compare the manifest with the expected grid.

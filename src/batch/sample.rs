@@ -137,18 +137,29 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
     d.iter().map(|b| format!("{b:02x}")).collect()
 }
 
-pub(crate) fn hash_file(dir: &Path, path: &Path) -> Result<InputFile> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-    crate::io::note_input(path);
-    let rel = path
-        .strip_prefix(dir)
+/// The input `path` (named relative to `dir`) with the SHA-256 `digest` of its bytes.
+pub(crate) fn input_file(dir: &Path, path: &Path, digest: &[u8]) -> InputFile {
+    InputFile {
+        file: relative(dir, path),
+        sha256: digest.iter().map(|b| format!("{b:02x}")).collect(),
+    }
+}
+
+/// `path` relative to `dir`, `/`-separated.
+fn relative(dir: &Path, path: &Path) -> String {
+    path.strip_prefix(dir)
         .unwrap_or(path)
         .components()
         .map(|c| c.as_os_str().to_string_lossy().into_owned())
         .collect::<Vec<_>>()
-        .join("/");
+        .join("/")
+}
+
+pub(crate) fn hash_file(dir: &Path, path: &Path) -> Result<InputFile> {
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    crate::io::note_input(path);
     Ok(InputFile {
-        file: rel,
+        file: relative(dir, path),
         sha256: sha256_hex(&bytes),
     })
 }

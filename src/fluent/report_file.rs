@@ -51,7 +51,11 @@ impl ReportFile {
     /// Join a file and its continuation files (`x.out`, `x_2.out`, ...), given in the order they
     /// were written: rows of later parts replace rows of earlier parts with the same index.
     /// All parts must have the same columns; `path` names the first part in errors.
-    pub fn merge(parts: Vec<ReportFile>, path: &Path) -> Result<ReportFile> {
+    pub fn merge(mut parts: Vec<ReportFile>, path: &Path) -> Result<ReportFile> {
+        if parts.len() == 1 {
+            // One part: already in index order, one row per index.
+            return Ok(parts.remove(0));
+        }
         let mut iter = parts.into_iter();
         let Some(first) = iter.next() else {
             return Err(Error::new(path, None, ErrorKind::Empty));
@@ -235,4 +239,145 @@ fn parse_header(lines: &[(usize, &str)], path: &Path) -> Result<Header> {
         data_start,
         time_index,
     })
+}
+
+/// The non-blank lines of a file read in chunks, trimmed, with their 1-based line numbers;
+/// every byte read goes to `seen` first.
+struct ChunkLines<'p, F: FnMut(&[u8])> {
+    file: std::fs::File,
+    path: &'p Path,
+    buf: Vec<u8>,
+    start: usize,
+    ln: usize,
+    eof: bool,
+    last: Option<u8>,
+    seen: F,
+}
+
+/// Bytes read at a time.
+const CHUNK: usize = 1 << 20;
+
+impl<F: FnMut(&[u8])> ChunkLines<'_, F> {
+    /// The next non-blank line, or `None` at the end of the file.
+    fn next_line(&mut self) -> Result<Option<(usize, &str)>> {
+        loop {
+            let rest = &self.buf[self.start..];
+            let (end, next) = match memchr::memchr(b'\n', rest) {
+                Some(off) => (self.start + off, self.start + off + 1),
+                None if self.eof && !rest.is_empty() => (self.buf.len(), self.buf.len()),
+                None if self.eof => return Ok(None),
+                None => {
+                    self.fill()?;
+                    continue;
+                }
+            };
+            let (from, ln) = (self.start, self.ln + 1);
+            self.start = next;
+            self.ln = ln;
+            let bytes = &self.buf[from..end];
+            if bytes.contains(&0) {
+                return Err(Error::new(self.path, None, ErrorKind::Binary));
+            }
+            let text = std::str::from_utf8(bytes)
+                .map_err(|_| Error::new(self.path, None, ErrorKind::Binary))?;
+            let text = if ln == 1 {
+                text.strip_prefix('\u{feff}').unwrap_or(text)
+            } else {
+                text
+            };
+            let line = text.trim();
+            if !line.is_empty() {
+                // Re-borrow from the buffer for the caller.
+                let off = line.as_ptr() as usize - self.buf.as_ptr() as usize;
+                let len = line.len();
+                let s = std::str::from_utf8(&self.buf[off..off + len]).unwrap_or("");
+                return Ok(Some((ln, s)));
+            }
+        }
+    }
+
+    /// Drop the consumed bytes and read the next chunk.
+    fn fill(&mut self) -> Result<()> {
+        use std::io::Read;
+        self.buf.drain(..self.start);
+        self.start = 0;
+        let len = self.buf.len();
+        self.buf.resize(len + CHUNK, 0);
+        let n = loop {
+            match self.file.read(&mut self.buf[len..]) {
+                Ok(n) => break n,
+                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+                Err(e) => return Err(Error::io(self.path, e)),
+            }
+        };
+        self.buf.truncate(len + n);
+        if n == 0 {
+            self.eof = true;
+        } else {
+            (self.seen)(&self.buf[len..]);
+            self.last = self.buf.last().copied();
+        }
+        Ok(())
+    }
+}
+
+/// Read a report file from disk in chunks of 1 MiB, giving every byte read to `seen` (the
+/// caller's hash): the text is never held whole, so a history's memory is its columns. The
+/// same file as [`parse`] gives.
+pub fn read_chunked(path: &Path, seen: impl FnMut(&[u8])) -> Result<ReportFile> {
+    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    let size = file.metadata().map_or(0, |m| m.len()) as usize;
+    let mut lines = ChunkLines {
+        file,
+        path,
+        buf: Vec::with_capacity(2 * CHUNK),
+        start: 0,
+        ln: 0,
+        eof: false,
+        last: None,
+        seen,
+    };
+    let mut head: Vec<(usize, String)> = Vec::new();
+    while head.len() < 3 {
+        match lines.next_line()? {
+            Some((ln, l)) => head.push((ln, l.to_string())),
+            None => break,
+        }
+    }
+    let borrowed: Vec<(usize, &str)> = head.iter().map(|(n, l)| (*n, l.as_str())).collect();
+    let h = parse_header(&borrowed, path)?;
+    let spec = h.spec();
+    let mut rows = RowParser::new(&spec, path);
+    for &(ln, line) in borrowed.iter().skip(h.data_start) {
+        rows.push(ln, line)?;
+    }
+    let mut reserved = false;
+    while let Some((ln, line)) = lines.next_line()? {
+        if !reserved {
+            // The rows the file holds if its rows are about as long as its first (2 % more).
+            let est = size / (line.len() + 1);
+            rows.reserve(est + est / 50 + 16);
+            reserved = true;
+        }
+        rows.push(ln, line)?;
+    }
+    let ends_with_newline = lines.last == Some(b'\n');
+    Ok(h.file(rows.finish(ends_with_newline)?))
+}
+
+/// Whether the file's first non-blank line (within its first MiB) opens a report file (a
+/// double quote), so that [`read_chunked`] can read it; `false` when it cannot be read.
+pub fn starts_as_report_file(path: &Path) -> bool {
+    use std::io::Read;
+    let Ok(f) = std::fs::File::open(path) else {
+        return false;
+    };
+    let mut head = Vec::new();
+    if f.take(1 << 20).read_to_end(&mut head).is_err() {
+        return false;
+    }
+    let head = head.strip_prefix("\u{feff}".as_bytes()).unwrap_or(&head);
+    head.iter()
+        .find(|b| !b.is_ascii_whitespace())
+        .is_some_and(|&b| b == b'"')
 }

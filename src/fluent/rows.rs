@@ -69,6 +69,15 @@ impl<'a> RowParser<'a> {
         }
     }
 
+    /// Make room for about `rows` rows (from the file's size), so that the columns do not
+    /// grow by doubling to twice the history's size.
+    pub fn reserve(&mut self, rows: usize) {
+        self.keys.reserve_exact(rows);
+        for c in &mut self.values {
+            c.reserve_exact(rows);
+        }
+    }
+
     /// One non-blank, trimmed line `line` at 1-based line number `ln`.
     pub fn push(&mut self, ln: usize, line: &str) -> Result<()> {
         if let Some(d) = self.deferred.take() {
@@ -82,33 +91,20 @@ impl<'a> RowParser<'a> {
         for f in line.split_ascii_whitespace() {
             count += 1;
             if count > nfield {
-                let found = line.split_ascii_whitespace().count();
-                return Err(Error::format(
-                    self.path,
-                    Some(ln),
-                    format!(
-                        "expected {nfield} fields ({}), found {found}",
-                        names.join(", ")
-                    ),
-                ));
+                return Err(self.too_many(ln, line));
             }
             if count == 1 {
                 first = f;
             }
-            match parse_f64(f, self.path, ln) {
+            // The fields are trimmed already: the common case parses without the checks.
+            let quick = f.parse::<f64>().ok().filter(|v| v.is_finite());
+            match quick.map_or_else(|| parse_f64(f, self.path, ln), Ok) {
                 Ok(v) => self.row.push(v),
                 Err(e) => {
                     // A later field may still make the row too long: that is the error.
                     let found = line.split_ascii_whitespace().count();
                     if found > nfield {
-                        return Err(Error::format(
-                            self.path,
-                            Some(ln),
-                            format!(
-                                "expected {nfield} fields ({}), found {found}",
-                                names.join(", ")
-                            ),
-                        ));
+                        return Err(self.too_many(ln, line));
                     }
                     let nan = matches!(e.kind, ErrorKind::NotANumber { .. });
                     if found < nfield {
@@ -137,6 +133,21 @@ impl<'a> RowParser<'a> {
             c.push(*v);
         }
         Ok(())
+    }
+
+    /// The error of a row with more fields than columns.
+    fn too_many(&self, ln: usize, line: &str) -> Error {
+        let names = &self.spec.names;
+        let found = line.split_ascii_whitespace().count();
+        Error::format(
+            self.path,
+            Some(ln),
+            format!(
+                "expected {} fields ({}), found {found}",
+                names.len(),
+                names.join(", ")
+            ),
+        )
     }
 
     fn defer_short(&mut self, ln: usize, found: usize) {

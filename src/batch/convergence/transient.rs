@@ -88,6 +88,132 @@ pub struct Decay {
     pub tau: f64,
 }
 
+/// `e_k = exp(-(x_k - x_0) / tau)`; for evenly spaced `x` by four interleaved products of
+/// `r^4` (`r = exp(-dx / tau)`), so that the powers are not one chain of dependent
+/// multiplications.
+fn fill_decay(e: &mut [f64], xs: &[f64], tau: f64, even: bool) {
+    let x0 = xs[0];
+    if !even {
+        for (ek, &x) in e.iter_mut().zip(xs) {
+            *ek = (-(x - x0) / tau).exp();
+        }
+        return;
+    }
+    let r = (-(xs[1] - x0) / tau).exp();
+    let r4 = r * r * r * r;
+    let mut v = [1.0, r, r * r, r * r * r];
+    let mut chunks = e.chunks_exact_mut(4);
+    for c in chunks.by_ref() {
+        c.copy_from_slice(&v);
+        for x in &mut v {
+            *x *= r4;
+        }
+    }
+    for (ek, x) in chunks.into_remainder().iter_mut().zip(v) {
+        *ek = x;
+    }
+}
+
+/// For evenly spaced samples, `(mean e, sum (e - em)^2, sum e dy)` (`dy = y - mean`) with `e_k = r^k`,
+/// `r = exp(-dx / tau)`: the first two in closed form (geometric series, by `expm1`), the
+/// last in one pass of sixteen interleaved powers (`sum dy = 0`, so `sum (e - em) dy = sum e
+/// dy`).
+fn even_sums(n: usize, dx: f64, tau: f64, ys: &[f64], mean: f64) -> (f64, f64, f64) {
+    let nf = n as f64;
+    let a = -dx / tau;
+    // 1 - r, 1 - r^n, 1 - r^2, 1 - r^2n without cancellation.
+    let (q1, qn, q2, q2n) = (
+        -a.exp_m1(),
+        -(nf * a).exp_m1(),
+        -(2.0 * a).exp_m1(),
+        -(2.0 * nf * a).exp_m1(),
+    );
+    let (sum_e, sum_e2) = if q1 > 0.0 {
+        (qn / q1, q2n / q2)
+    } else {
+        (nf, nf)
+    };
+    let em = sum_e / nf;
+    let see = (sum_e2 - nf * em * em).max(0.0);
+    // Sixteen interleaved powers r^(16 j + k), kept in vector registers.
+    let r = a.exp();
+    let mut v = [0.0f64; 16];
+    let mut p = 1.0;
+    for x in &mut v {
+        *x = p;
+        p *= r;
+    }
+    (em, see, decay_dot(v, p, ys, mean))
+}
+
+/// `sum e_k (y_k - mean)` for the powers `e` that start at `v` and step by `r16` every
+/// sixteen.
+fn decay_dot(v: [f64; 16], r16: f64, ys: &[f64], mean: f64) -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2, checked just above.
+        return unsafe { decay_dot_avx2(v, r16, ys, mean) };
+    }
+    decay_dot_lanes(v, r16, ys, mean)
+}
+
+/// [`decay_dot_lanes`] for AVX2: the same operations, no fused multiply-add.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn decay_dot_avx2(v: [f64; 16], r16: f64, ys: &[f64], mean: f64) -> f64 {
+    decay_dot_lanes(v, r16, ys, mean)
+}
+
+#[inline(always)]
+fn decay_dot_lanes(mut v: [f64; 16], r16: f64, ys: &[f64], mean: f64) -> f64 {
+    let mut acc = [0.0f64; 16];
+    let c = ys.chunks_exact(16);
+    let rest = c.remainder();
+    for d in c {
+        for k in 0..16 {
+            acc[k] += v[k] * (d[k] - mean);
+            v[k] *= r16;
+        }
+    }
+    let tail: f64 = rest.iter().zip(v).map(|(d, e)| (d - mean) * e).sum();
+    acc.iter().sum::<f64>() + tail
+}
+
+/// `sum e` over four interleaved partial sums.
+fn sum4(e: &[f64]) -> f64 {
+    let mut acc = [0.0f64; 4];
+    let c = e.chunks_exact(4);
+    let tail: f64 = c.remainder().iter().sum();
+    for x in c {
+        for k in 0..4 {
+            acc[k] += x[k];
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+}
+
+/// `(sum (e - em)^2, sum (e - em) dy)` over four interleaved partial sums.
+fn centred_sums(e: &[f64], em: f64, dy: &[f64]) -> (f64, f64) {
+    let (mut see, mut sey) = ([0.0f64; 4], [0.0f64; 4]);
+    let (ce, cy) = (e.chunks_exact(4), dy.chunks_exact(4));
+    let (mut tee, mut tey) = (0.0, 0.0);
+    for (a, b) in ce.remainder().iter().zip(cy.remainder()) {
+        tee += (a - em) * (a - em);
+        tey += (a - em) * b;
+    }
+    for (a, b) in ce.zip(cy) {
+        for k in 0..4 {
+            let d = a[k] - em;
+            see[k] += d * d;
+            sey[k] += d * b[k];
+        }
+    }
+    (
+        (see[0] + see[1]) + (see[2] + see[3]) + tee,
+        (sey[0] + sey[1]) + (sey[2] + sey[3]) + tey,
+    )
+}
+
 /// The best exponential decay through the window, when it is significant (see
 /// [`residual_transient`]).
 pub fn decay_fit(xs: &[f64], ys: &[f64], mean: f64) -> Option<Decay> {
@@ -112,31 +238,25 @@ pub fn decay_fit(xs: &[f64], ys: &[f64], mean: f64) -> Option<Decay> {
     let even = xs
         .windows(2)
         .all(|w| ((w[1] - w[0]) - dx).abs() <= 1e-9 * dx.abs().max(1.0));
-    let decay = |tau: f64| -> Vec<f64> {
-        if even {
-            let r = (-dx / tau).exp();
-            let mut v = 1.0;
-            (0..n)
-                .map(|_| {
-                    let e = v;
-                    v *= r;
-                    e
-                })
-                .collect()
-        } else {
-            xs.iter().map(|&x| (-(x - x0) / tau).exp()).collect()
-        }
+    // y - mean, once for every tau (only where the samples are unevenly spaced).
+    let dy: Vec<f64> = if even {
+        Vec::new()
+    } else {
+        ys.iter().map(|y| y - mean).collect()
     };
+    // The decay's values, only where the samples are unevenly spaced (else in closed form).
+    let mut e = if even { Vec::new() } else { vec![0.0; n] };
     for k in 0..STEPS {
         let tau = span / 50.0 * (150.0f64).powf(k as f64 / (STEPS - 1) as f64);
         // Least squares on [1, e]: centred normal equations.
-        let e = decay(tau);
-        let em = e.iter().sum::<f64>() / n as f64;
-        let (mut see, mut sey) = (0.0, 0.0);
-        for (ek, yk) in e.iter().zip(ys) {
-            see += (ek - em) * (ek - em);
-            sey += (ek - em) * (yk - mean);
-        }
+        let (em, see, sey) = if even {
+            even_sums(n, dx, tau, ys, mean)
+        } else {
+            fill_decay(&mut e, xs, tau, false);
+            let em = sum4(&e) / n as f64;
+            let (see, sey) = centred_sums(&e, em, &dy);
+            (em, see, sey)
+        };
         if see <= 0.0 {
             continue;
         }
@@ -149,8 +269,9 @@ pub fn decay_fit(xs: &[f64], ys: &[f64], mean: f64) -> Option<Decay> {
     }
     let (sse, c, tau) = best?;
     // Residuals of the decay fit, for their autocorrelation.
-    let e = decay(tau);
-    let em = e.iter().sum::<f64>() / n as f64;
+    e.resize(n, 0.0);
+    fill_decay(&mut e, xs, tau, even);
+    let em = sum4(&e) / n as f64;
     let a = (mean - c) / em;
     let decay = Decay {
         asymptote: c,

@@ -42,6 +42,80 @@ pub fn print_precision(y: &[f64]) -> f64 {
     digit_unit(big, digits) / 12f64.sqrt()
 }
 
+/// `sum a_i b_i` over sixteen interleaved partial sums (independent additions that the
+/// compiler keeps in vector registers, so that a long history is not one chain of dependent
+/// additions: several times faster on 10^6 samples; the rounding differs from a
+/// left-to-right sum in the last bits).
+pub fn dot4(a: &[f64], b: &[f64]) -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2, checked just above.
+        return unsafe { dot_avx2(a, b) };
+    }
+    dot_lanes(a, b)
+}
+
+/// [`dot_lanes`] compiled for AVX2 (wider registers; the same operations in the same order,
+/// no fused multiply-add, so the same result bit for bit as without it).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn dot_avx2(a: &[f64], b: &[f64]) -> f64 {
+    dot_lanes(a, b)
+}
+
+#[inline(always)]
+fn dot_lanes(a: &[f64], b: &[f64]) -> f64 {
+    const L: usize = 16;
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut acc = [0.0f64; L];
+    let (ca, cb) = (a.chunks_exact(L), b.chunks_exact(L));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for k in 0..L {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    let tail: f64 = ra.iter().zip(rb).map(|(x, y)| x * y).sum();
+    pairwise(&acc) + tail
+}
+
+/// The sum of the sixteen partial sums, pairwise.
+fn pairwise(acc: &[f64; 16]) -> f64 {
+    let mut v = *acc;
+    let mut w = 16;
+    while w > 1 {
+        w /= 2;
+        for k in 0..w {
+            v[k] += v[k + w];
+        }
+    }
+    v[0]
+}
+
+/// `sum_i d_i d_(i+k)` for the lags `k` in `from..to`, over blocks of 4,096 samples (so
+/// that the 16 lags read each block from the cache, not from memory).
+fn lag_sums(d: &[f64], from: usize, to: usize) -> Vec<f64> {
+    const BLOCK: usize = 4096;
+    let n = d.len();
+    let mut out = vec![0.0; to - from];
+    let mut b = 0;
+    while b < n {
+        let end = (b + BLOCK).min(n);
+        for (j, k) in (from..to).enumerate() {
+            if end + k > n && b + k >= n {
+                continue;
+            }
+            let stop = end.min(n - k);
+            if stop > b {
+                out[j] += dot4(&d[b..stop], &d[b + k..stop + k]);
+            }
+        }
+        b = end;
+    }
+    out
+}
+
 /// Effective sample size of `y` from the initial positive sequence of its autocorrelation
 /// (Geyer 1992): `n / (-1 + 2 sum_m (rho_2m + rho_2m+1))`, summed while the pair sums are
 /// positive (at most 200 lags), clamped to `1..n`.
@@ -52,17 +126,20 @@ pub fn effective_samples(y: &[f64]) -> f64 {
     }
     let mean = y.iter().sum::<f64>() / n as f64;
     let d: Vec<f64> = y.iter().map(|v| v - mean).collect();
-    let c0: f64 = d.iter().map(|v| v * v).sum::<f64>();
+    let c0: f64 = dot4(&d, &d);
     if c0 <= 0.0 {
         return n as f64;
     }
-    let rho = |k: usize| -> f64 {
-        d[..n - k]
-            .iter()
-            .zip(&d[k..])
-            .map(|(a, b)| a * b)
-            .sum::<f64>()
-            / c0
+    // Autocovariances a batch of lags at a time over blocks of the series that stay in the cache.
+    let mut cov: Vec<f64> = Vec::new();
+    let mut rho = |k: usize| -> f64 {
+        while cov.len() <= k {
+            // A few lags first (a white series stops there), then 16 at a time.
+            let from = cov.len();
+            let step = if from == 0 { 4 } else { 16 };
+            cov.extend(lag_sums(&d, from, (from + step).min(n)));
+        }
+        cov[k] / c0
     };
     // At most 200 lags: past them the series is so correlated that n_eff is already at most
     // n / 400, and the sum would cost n^2.
