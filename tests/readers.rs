@@ -324,3 +324,37 @@ fn a_monitor_history_written_against_flow_time_is_read_in_time_order() {
     assert_eq!(bad.line, Some(4), "{bad}");
     assert!(bad.to_string().contains("non-negative Flow Time"), "{bad}");
 }
+
+/// Every report file of the fixtures (real Fluent 2022R2 exports, the Roddy series) reads the
+/// same in chunks, as batches read them, as from its whole text.
+#[test]
+fn report_files_read_in_chunks_are_the_files_parsed_whole() {
+    let mut seen = 0;
+    let mut stack = vec![crate::root().join("tests/fixtures")];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+                continue;
+            }
+            if !fluent::report_file::starts_as_report_file(&p) {
+                continue;
+            }
+            let Ok(text) = std::fs::read_to_string(&p) else {
+                continue;
+            };
+            let whole = fluent::report_file::parse(&text, &p);
+            let mut bytes = 0;
+            let chunked = fluent::report_file::read_chunked(&p, |b| bytes += b.len());
+            assert_eq!(bytes, text.len(), "{}", p.display());
+            match (whole, chunked) {
+                (Ok(a), Ok(b)) => assert_eq!(a, b, "{}", p.display()),
+                (Err(a), Err(b)) => assert_eq!(a.to_string(), b.to_string()),
+                (a, b) => panic!("{}: {:?} against {:?}", p.display(), a.err(), b.err()),
+            }
+            seen += 1;
+        }
+    }
+    assert!(seen >= 5, "{seen} report files");
+}

@@ -153,6 +153,34 @@ fn adding_a_rudder_angle_leaves_every_other_set_byte_identical_and_refit_all_fit
             assert_eq!(o.inputs[0].sha256, batch::sha256_hex(&bytes));
         }
     }
+    // A refit of the refit keeps the chain, and the first batch's points (no origin) keep
+    // their files, found under the chain's first batch.
+    let again = out.path().join("again.json");
+    ok(&hydrofit(&[
+        &"refit",
+        &new,
+        &"--previous",
+        &carried,
+        &"-o",
+        &again,
+        &"--replace",
+        &"newer",
+    ]));
+    let g = read(&again);
+    let chain = &g.provenance.refit.as_ref().unwrap().previous;
+    assert_eq!(
+        chain.iter().map(|p| p.batch.as_str()).collect::<Vec<_>>(),
+        ["old", "new"]
+    );
+    let first_batch = |f: &CoefficientFile| {
+        f.provenance
+            .inputs
+            .iter()
+            .filter(|i| i.batch.as_deref() == Some("old") && i.file.starts_with("runs/"))
+            .count()
+    };
+    assert!(first_batch(&c) >= 80, "{}", first_batch(&c));
+    assert_eq!(first_batch(&g), first_batch(&c));
     // Every set fitted again gives the fit of the whole batch: the same points, the same
     // noise model (re-estimated over the union), the same coefficients.
     ok(&hydrofit(&[

@@ -94,8 +94,7 @@ impl RefitArgs {
                 );
             }
         }
-        let prev = crate::simulate::read_coefficients(&self.previous)?;
-        let d = crate::diff::compare(&prev, &r.file, self.alpha);
+        let d = crate::diff::compare(&r.previous, &r.file, self.alpha);
         if let Some(dir) = &self.plots {
             let png = crate::report::diff_plots::changes_figure(&d, &dir.join("changes.png"))?;
             println!("diff plot: {}", png.display());

@@ -44,6 +44,8 @@ pub struct Refit {
     pub summary: FitSummary,
     /// The merged batch.
     pub batch: Batch,
+    /// The previous file as read.
+    pub previous: CoefficientFile,
 }
 
 /// The previous file and the new batch must describe the same water and components.
@@ -122,12 +124,7 @@ pub fn refit(new_dir: &Path, previous: &Path, opts: &RefitOptions) -> Result<Ref
                 .collect(),
         });
     }
-    let root = prev
-        .provenance
-        .refit
-        .as_ref()
-        .and_then(|r| r.previous.first())
-        .map_or_else(|| prev.provenance.batch.clone(), |p| p.batch.clone());
+    let root = previous::root_batch(&prev).to_string();
     let policy = merge::Policy {
         replace: opts.replace.unwrap_or(b.config.refit.replace),
         listed: &b.config.refit.replaces,
@@ -171,5 +168,6 @@ pub fn refit(new_dir: &Path, previous: &Path, opts: &RefitOptions) -> Result<Ref
         file,
         summary,
         batch: b,
+        previous: prev,
     })
 }

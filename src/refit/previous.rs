@@ -37,14 +37,25 @@ fn motion_of(v: Vec3, rates: Vec3) -> (f64, Motion) {
     (speed, motion)
 }
 
+/// The batch of the points of `prev` that carry no origin: the first batch of its refit
+/// chain, or its own batch when it is a plain fit.
+pub fn root_batch(prev: &CoefficientFile) -> &str {
+    prev.provenance
+        .refit
+        .as_ref()
+        .and_then(|r| r.previous.first())
+        .map_or(prev.provenance.batch.as_str(), |p| p.batch.as_str())
+}
+
 /// The inputs of the previous file's first batch that a run name covers (its `;`-separated
 /// files, exact or as patterns); continuation files are not linked.
 fn inputs_of(run: &str, prev: &CoefficientFile) -> Vec<InputFile> {
     let parts: Vec<&str> = run.split(';').map(str::trim).collect();
+    let root = root_batch(prev);
     prev.provenance
         .inputs
         .iter()
-        .filter(|i| i.batch.is_none() || i.batch.as_deref() == Some(&prev.provenance.batch))
+        .filter(|i| i.batch.as_deref().is_none_or(|b| b == root))
         .filter(|i| parts.iter().any(|p| *p == i.file || glob_match(p, &i.file)))
         .map(|i| InputFile {
             file: i.file.clone(),
@@ -108,9 +119,7 @@ fn sample_of(
             .collect(),
         None => inputs_of(p.run, prev),
     };
-    let batch = p
-        .origin
-        .map_or(prev.provenance.batch.as_str(), |o| &o.batch);
+    let batch = p.origin.map_or(root_batch(prev), |o| &o.batch);
     Sample {
         case: Case {
             line: 0,
