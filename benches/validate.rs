@@ -1,6 +1,6 @@
 //! Monte Carlo benchmark (plain harness, release build): draws per second of the validation
 //! set (the -10 degree turning circle, the 10/10 zig-zag, the pull-out, dive sequence 1 and
-//! the level float, every source drawn) on 1 and 2 threads. `cargo bench --bench validate`.
+//! the level float, every source drawn) on 1 and 2 threads, over 200 draws. `cargo bench --bench validate`.
 
 use hydrofit::validate::draw::{Perturbation, Source};
 use hydrofit::validate::montecarlo::{self, Settings};
@@ -40,8 +40,10 @@ fn main() {
             1e3 * t.elapsed().as_secs_f64() / 20.0
         );
     }
+    // 200 draws, as many as `hydrofit validate` takes at least: over fewer, the slowest
+    // draws (twice the median) leave one thread idle at the end.
     for threads in [1, 2] {
-        let draws = 40;
+        let draws = 200;
         let s = Settings {
             seed: 1,
             min_draws: draws,

@@ -17,7 +17,7 @@ pub struct Inputs {
     /// Its coefficient file (`damping = "cfd"`).
     pub coefficients: Option<CoefficientFile>,
     /// Its buoyancy table (`buoyancy_table`).
-    pub table: Option<hydrosim::table::BuoyancyTable>,
+    pub table: Option<std::sync::Arc<hydrosim::table::BuoyancyTable>>,
 }
 
 impl Inputs {
@@ -56,7 +56,9 @@ pub fn read_inputs(path: &Path) -> Result<Inputs> {
         _ => None,
     };
     let table = match &s.buoyancy_table {
-        Some(t) => Some(crate::tables::read_table(&dir.join(t))?),
+        Some(t) => Some(std::sync::Arc::new(crate::tables::read_table(
+            &dir.join(t),
+        )?)),
         None => None,
     };
     Ok(Inputs {

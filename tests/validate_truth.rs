@@ -86,7 +86,7 @@ fn ratios_against_fifty_fits() -> Vec<[f64; 2]> {
                 let (q, predicted) = (QUANTITIES[k], mc.spread(QUANTITIES[k]));
                 let ratio = predicted.sd / truth[k].sd;
                 eprintln!(
-                    "{}: 50 fits median {:.5} sd {:.3e}; Monte Carlo of fit {i} median {:.5} sd {:.3e}; ratio {ratio:.3}",
+                    "{}: 50 fits median {:.5} sd {:.3e}; Monte Carlo of fit {i} median {:.5} sd {:.3e}; ratio {ratio:.4}",
                     q.name(),
                     truth[k].median,
                     truth[k].sd,
@@ -101,9 +101,10 @@ fn ratios_against_fifty_fits() -> Vec<[f64; 2]> {
 
 /// The criterion, ratios within 0.75-1.33: for the tactical diameter from each of five
 /// single fits (0.90-0.96 when written); for the dive's deepest depth (a spread of 0.5 mm,
-/// 5e-5 of the depth) the prediction of one fit itself varies more (0.75-1.11 when written:
-/// the first fit's 0.750 is at the bound), so the median of the five single-fit ratios is
-/// held to it (0.95 when written).
+/// 5e-5 of the depth) the prediction of one fit itself varies more (0.7498-1.106 when written:
+/// the first fit's is 0.0002 below the bound; over the five the ratios' sd is 0.13, so about
+/// one calibrated fit in twelve falls below 0.75), so the median of the five single-fit ratios
+/// is held to it (0.949 when written).
 #[test]
 fn the_monte_carlo_spread_from_one_fit_is_the_spread_of_fifty_fits_from_one_truth() {
     let r = ratios_against_fifty_fits();

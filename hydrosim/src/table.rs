@@ -103,7 +103,7 @@ fn columns(
     computed: &[usize],
     threads: usize,
 ) -> Vec<(usize, Vec<Buoyancy>)> {
-    crate::threads::round_robin(computed, threads, |_, &j| {
+    crate::threads::map(computed, threads, |_, &j| {
         let samples = AttitudeSamples::new(hull, theta_deg.at(j).to_radians());
         let column = (0..z0.n)
             .map(|i| submerged_at(hull, &samples, z0.at(i)))

@@ -124,7 +124,7 @@ fn draws(
 ) -> Vec<(Xi, Outcome)> {
     let idx: Vec<usize> = (from..to).collect();
     let bar = crate::progress::Progress::new("monte carlo", to - from, "draws");
-    let out = hydrosim::threads::round_robin(&idx, s.threads, |_, &k| {
+    let out = hydrosim::threads::map(&idx, s.threads, |_, &k| {
         let xi = p.sample(&mut Rng::stream(s.seed, k as u64), &s.sources);
         let o = bench.outcome(&p.apply(&xi));
         bar.tick();

@@ -177,7 +177,7 @@ pub struct Bench {
     /// The scenario files they come from (for errors).
     pub paths: Vec<PathBuf>,
     /// The buoyancy table the scenarios name (one for all: the validation scenarios share it).
-    pub table: Option<BuoyancyTable>,
+    pub table: Option<std::sync::Arc<BuoyancyTable>>,
     /// The dive's depth threshold for [`Quantity::DiveTime`], m (90 % of the nominal deepest).
     pub dive_threshold: f64,
     /// The pull-out's time of rudder return, s.
@@ -281,7 +281,7 @@ impl Bench {
         // built: make it once here, for every draw.
         if bench.table.is_none() {
             if let hydrosim::sim::Restoring::Table(t) = bench.model(0, &draw)?.restoring {
-                bench.table = Some(*t);
+                bench.table = Some(t);
             }
         }
         // The dive-time threshold from the nominal file's dive.

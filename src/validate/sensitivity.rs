@@ -133,7 +133,7 @@ pub fn compute(
         .collect();
     let bar = crate::progress::Progress::new("sensitivity", jobs.len(), "runs");
     let outcomes: Vec<Outcome> =
-        hydrosim::threads::round_robin(&jobs, mc.settings.threads, |_, &(k, h)| {
+        hydrosim::threads::map(&jobs, mc.settings.threads, |_, &(k, h)| {
             let mut xi = vec![0.0; n];
             xi[k] = h;
             let o = bench.outcome(&p.apply(&xi));

@@ -6,6 +6,7 @@
 //! advance, so the integration runs from event to event and hits every switch exactly.
 
 mod control;
+mod inertia;
 mod measured;
 mod model;
 mod run;

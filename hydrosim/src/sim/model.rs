@@ -13,11 +13,13 @@ use crate::robot::{MassProperties, Robot};
 use crate::scenario::{Action, DampingChoice, RestoringChoice, Scenario};
 use crate::table::{BuoyancyTable, GridAxis};
 
+use super::inertia::InertiaCache;
 use super::measured;
 use super::types::{initial_state, Commands, Damping, Forces, Restoring, SimError};
 use crate::autopilot::Autopilots;
 use crate::coefficients::manoeuvring::Planes;
 use crate::state::State;
+use std::sync::Arc;
 
 /// The unit vector in the body y-z plane along the lateral part of world-down `d_b` (body z
 /// when the hull is level in roll and pitch is vertical).
@@ -57,7 +59,7 @@ pub struct Model {
 
 /// How the scenario's buoyancy is evaluated: its table (which must span pitch -90 to 90
 /// degrees), a table of the hull computed here, the quadrature at every step, or none.
-fn restoring_of(s: &Scenario, table: Option<BuoyancyTable>) -> Result<Restoring, SimError> {
+fn restoring_of(s: &Scenario, table: Option<Arc<BuoyancyTable>>) -> Result<Restoring, SimError> {
     Ok(match (s.restoring, table) {
         (RestoringChoice::Table, Some(t)) => {
             let th = t.theta_deg;
@@ -68,7 +70,7 @@ fn restoring_of(s: &Scenario, table: Option<BuoyancyTable>) -> Result<Restoring,
                     th.end()
                 )));
             }
-            Restoring::Table(Box::new(t))
+            Restoring::Table(t)
         }
         (RestoringChoice::Table, None) => {
             if let Some(f) = &s.buoyancy_table {
@@ -77,7 +79,7 @@ fn restoring_of(s: &Scenario, table: Option<BuoyancyTable>) -> Result<Restoring,
                 )));
             }
             let rb = (s.robot.hull.bounding_radius() * 1000.0).ceil() / 1000.0;
-            Restoring::Table(Box::new(BuoyancyTable::compute(
+            Restoring::Table(Arc::new(BuoyancyTable::compute(
                 &s.robot.hull,
                 GridAxis::new(-rb, rb, 0.001),
                 GridAxis::new(-90.0, 90.0, 1.0),
@@ -97,11 +99,12 @@ impl Model {
 
     /// Build the model with a loaded buoyancy table (the scenario's `buoyancy_table`) for
     /// `restoring = "table"`; without one the table is made from the robot's hull. The table
-    /// must span pitch -90 to 90 degrees: the simulator looks up every attitude.
+    /// must span pitch -90 to 90 degrees: the simulator looks up every attitude. It is shared,
+    /// not copied: the models of a Monte Carlo all use one.
     pub fn with_table(
         s: &Scenario,
         coefficients: Option<CoefficientFile>,
-        table: Option<BuoyancyTable>,
+        table: Option<Arc<BuoyancyTable>>,
     ) -> Result<Self, SimError> {
         let (damping, added_mass) = match s.damping {
             DampingChoice::Cfd => {
@@ -284,15 +287,26 @@ impl Model {
 
     /// The force terms at state `y` with actuator commands `c`.
     pub fn forces(&self, y: &State, c: &Commands) -> Result<Forces, SimError> {
-        let r = &self.robot;
         let rot = dynamics::rotation(&y.attitude);
-        let mp = r.mass_properties(y.ballast_kg, y.battery_x_m);
-        let d_b = dynamics::transpose_mul(&rot, [0.0, 0.0, 1.0]);
+        let mp = self.robot.mass_properties(y.ballast_kg, y.battery_x_m);
+        self.forces_at(y, c, &rot, &mp)
+    }
+
+    /// [`Model::forces`] with the attitude's rotation matrix and the mass properties given.
+    fn forces_at(
+        &self,
+        y: &State,
+        c: &Commands,
+        rot: &dynamics::Mat3,
+        mp: &MassProperties,
+    ) -> Result<Forces, SimError> {
+        let r = &self.robot;
+        let d_b = dynamics::transpose_mul(rot, [0.0, 0.0, 1.0]);
         // The body y-z direction of world-down, for the centre of buoyancy and the floor.
         let e = lateral_unit(d_b);
-        let (restoring, buoyancy_n, cob) = self.restoring(y, &mp, d_b, e);
+        let (restoring, buoyancy_n, cob) = self.restoring(y, mp, d_b, e);
         let mut control = dynamics::wrench([c.thrust_n, 0.0, 0.0], r.thruster_position_m);
-        self.add_floor_contact(y, &rot, e, &mut control);
+        self.add_floor_contact(y, rot, e, &mut control);
         Ok(Forces {
             damping: self.damping(y)?,
             restoring,
@@ -305,12 +319,24 @@ impl Model {
 
     /// The state derivative at time `t` (s; used in errors), as a [`State`] of rates.
     pub fn derivative(&self, t: f64, y: &State, c: &Commands) -> Result<State, SimError> {
+        self.derivative_in(t, y, c, &mut InertiaCache::default())
+    }
+
+    /// [`Model::derivative`] solving with the run's `inertia` cache (the inertia matrix is
+    /// factored again only when it changes; the same bits either way).
+    pub(super) fn derivative_in(
+        &self,
+        t: f64,
+        y: &State,
+        c: &Commands,
+        inertia: &mut InertiaCache,
+    ) -> Result<State, SimError> {
         let r = &self.robot;
-        let f = self.forces(y, c)?;
         let q = y.attitude;
         let rot = dynamics::rotation(&q);
         let nu = y.velocity;
         let mp = r.mass_properties(y.ballast_kg, y.battery_x_m);
+        let f = self.forces_at(y, c, &rot, &mp)?;
         let m_rb = dynamics::rigid_body_mass(mp.mass, mp.cog, mp.inertia);
         let cr = dynamics::coriolis_force(&m_rb, &nu);
         let ca = self.added_mass_coriolis(&nu);
@@ -322,7 +348,7 @@ impl Model {
         }
         let rhs: [f64; 6] =
             std::array::from_fn(|i| f.damping[i] + f.restoring[i] + f.control[i] - cr[i] - ca[i]);
-        let nu_dot = dynamics::solve6(&m, &rhs).ok_or(SimError::Singular(t))?;
+        let nu_dot = inertia.solve(&m, &rhs).ok_or(SimError::Singular(t))?;
         let p_dot = dynamics::mul(&rot, [nu[0], nu[1], nu[2]]);
         let q_dot = dynamics::quaternion_rate(&q, [nu[3], nu[4], nu[5]], r.quaternion_gain);
         let rates = self.actuator_rates(y, c);

@@ -2,6 +2,7 @@
 //! they end, the integration runs from breakpoint to breakpoint (outputs, events, actuator
 //! ends), and a row is recorded at every output time.
 
+use super::inertia::InertiaCache;
 use super::model::Model;
 use super::types::{initial_state, Commands, Row, SimError, Trajectory};
 use crate::dynamics;
@@ -202,7 +203,8 @@ impl Actuators {
 }
 
 /// Integrate from `t` to `next` with the commands `cmd`: the state there and the steps
-/// taken. `h_dp` carries the adaptive integrator's step from one interval to the next.
+/// taken. `h_dp` carries the adaptive integrator's step from one interval to the next, and
+/// `inertia` the factored inertia matrix.
 fn integrate_interval(
     s: &Scenario,
     model: &Model,
@@ -210,10 +212,11 @@ fn integrate_interval(
     (t, next): (f64, f64),
     y: &State,
     h_dp: &mut f64,
+    inertia: &mut InertiaCache,
 ) -> Result<(State, usize), SimError> {
     let mut failure: Option<SimError> = None;
     let mut f = |tt: f64, yy: &[f64; NSTATE]| -> [f64; NSTATE] {
-        match model.derivative(tt, &State::from_array(yy), &cmd) {
+        match model.derivative_in(tt, &State::from_array(yy), &cmd, inertia) {
             Ok(d) => d.to_array(),
             Err(e) => {
                 failure.get_or_insert(e);
@@ -265,6 +268,7 @@ pub fn run(s: &Scenario, model: &Model) -> Result<Trajectory, SimError> {
     let mut rows = Vec::with_capacity(n_out + 1);
     let (mut ev, mut k_out, mut t, mut steps) = (0, 0, 0.0, 0);
     let mut h_dp = s.max_step_s.min(0.01);
+    let mut inertia = InertiaCache::default();
     loop {
         // Actuator ends, a zig-zag's reversal and events due now.
         act.finish_due(t, &mut y);
@@ -307,7 +311,8 @@ pub fn run(s: &Scenario, model: &Model) -> Result<Trajectory, SimError> {
             };
             next = next.min(t + watch);
         }
-        let (y1, n) = integrate_interval(s, model, act.cmd, (t, next), &y, &mut h_dp)?;
+        let (y1, n) =
+            integrate_interval(s, model, act.cmd, (t, next), &y, &mut h_dp, &mut inertia)?;
         y = y1;
         steps += n;
         t = next;

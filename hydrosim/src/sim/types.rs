@@ -43,8 +43,9 @@ pub enum Damping {
 
 /// How buoyancy is evaluated.
 pub enum Restoring {
-    /// Bilinear lookup.
-    Table(Box<BuoyancyTable>),
+    /// Bilinear lookup (shared: a table is megabytes and every model of a Monte Carlo uses
+    /// the same one).
+    Table(std::sync::Arc<BuoyancyTable>),
     /// Quadrature at every evaluation.
     Quadrature,
     /// Off.
