@@ -1,7 +1,7 @@
 //! The cache of extracted runs and fits: a second read of an unchanged batch parses
 //! nothing, a changed file is parsed again, an entry that is corrupted, tampered with or
 //! stored under another key is ignored and rewritten, and a cached fit writes the same bytes
-//! as a fresh one.
+//! as a fresh one; the sweep removes what no build can use.
 
 use crate::commit::copy_tree;
 use crate::root;
@@ -33,7 +33,7 @@ fn the_cache_skips_unchanged_runs_parses_changed_ones_and_distrusts_bad_entries(
     assert_eq!(second.unwrap().samples, fresh.samples);
     // Entries: garbage, a payload changed without its checksum, another run's entry under
     // this key. Each is ignored (the run parsed again) and rewritten.
-    let mut entries: Vec<_> = std::fs::read_dir(&c)
+    let mut entries: Vec<_> = std::fs::read_dir(cache::build_dir(&c))
         .unwrap()
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|e| e == "json"))
@@ -115,4 +115,50 @@ fn a_cached_fit_writes_the_same_bytes_as_a_fresh_one() {
             "{name}: the fit read from the cache differs"
         );
     }
+}
+
+/// Set `p`'s modification time `days` days back.
+fn age(p: &Path, days: u64) {
+    let t = std::time::SystemTime::now() - std::time::Duration::from_secs(days * 86_400);
+    std::fs::File::open(p).unwrap().set_modified(t).unwrap();
+}
+
+#[test]
+fn the_cache_sweeps_other_builds_stale_folders_the_flat_layout_and_old_temporary_files() {
+    let tmp = tempfile::tempdir().unwrap();
+    let c = tmp.path().join("cache");
+    let here = cache::build_dir(&c);
+    std::fs::create_dir_all(&here).unwrap();
+    // Another build's folder untouched for 8 days, one used yesterday.
+    let (stale, recent) = (c.join("0123456789abcdef"), c.join("fedcba9876543210"));
+    for d in [&stale, &recent] {
+        std::fs::create_dir_all(d).unwrap();
+        std::fs::write(d.join("k.json"), "{}").unwrap();
+    }
+    age(&stale, cache::STALE_BUILD_DAYS + 1);
+    age(&recent, 1);
+    // The flat layout's entry and temporary file; this build's temporary files, one from a
+    // command killed two days ago and one being written now; one of this build's entries.
+    std::fs::write(c.join("old.json"), "{}").unwrap();
+    std::fs::write(c.join(".old.1.0.tmp"), "").unwrap();
+    let (killed, writing) = (here.join(".k.1.0.tmp"), here.join(".k.2.0.tmp"));
+    std::fs::write(&killed, "half").unwrap();
+    std::fs::write(&writing, "half").unwrap();
+    age(&killed, 2);
+    let entry = here.join("e.json");
+    std::fs::write(&entry, "{}").unwrap();
+    cache::sweep(&c);
+    assert!(!stale.exists(), "a stale build's folder is removed");
+    assert!(
+        recent.join("k.json").exists(),
+        "a build in use keeps its entries"
+    );
+    assert!(!c.join("old.json").exists() && !c.join(".old.1.0.tmp").exists());
+    assert!(
+        !killed.exists(),
+        "a killed command's temporary file is removed"
+    );
+    assert!(writing.exists() && entry.exists());
+    // A cache that does not exist yet is no error.
+    cache::sweep(&tmp.path().join("none"));
 }

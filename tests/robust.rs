@@ -191,9 +191,14 @@ fn campaign(opts: &SynthOptions) -> Campaign {
     c
 }
 
-/// The campaigns `make(seed)` for seeds 1000-1049, two threads.
+/// The campaigns `make(seed)` for seeds 1000-1049 (or from the seed in
+/// `HYDROFIT_CAMPAIGN_SEEDS`, to run the same check on other seeds), two threads.
 fn fifty(make: fn(u64) -> SynthOptions) -> (Vec<u64>, Vec<Campaign>) {
-    let seeds: Vec<u64> = (1000..1050).collect();
+    let first: u64 = std::env::var("HYDROFIT_CAMPAIGN_SEEDS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(1000);
+    let seeds: Vec<u64> = (first..first + 50).collect();
     let results = std::thread::scope(|scope| {
         let handles: Vec<_> = seeds
             .chunks(25)

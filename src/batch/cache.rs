@@ -10,7 +10,15 @@
 //! extraction reads them. An entry is JSON with its key and the SHA-256 of its payload: one
 //! that does not parse, names another key or fails its checksum is ignored and rewritten,
 //! never trusted. Writes go to a unique temporary name and are renamed, so concurrent
-//! commands never read half an entry; a failed write only loses the entry.
+//! commands never read half an entry; a failed write only loses the entry (and its
+//! temporary file).
+//!
+//! Entries live in a folder per build (the first 16 hex digits of its source hash): no
+//! other build can ever hit them, since every key holds the source hash. The first write of
+//! a command sweeps the cache: other builds' folders untouched for [`STALE_BUILD_DAYS`] days,
+//! entries of the flat layout before the folders, and temporary files a killed command left
+//! over an hour ago are removed. So the cache holds the builds in use, not every build ever
+//! run.
 
 use super::config::BatchConfig;
 use super::convergence::WindowStats;
@@ -69,9 +77,55 @@ struct Entry {
     payload: String,
 }
 
+/// Days after which another build's folder of entries is removed.
+pub const STALE_BUILD_DAYS: u64 = 7;
+
+/// This build's folder of entries in the cache `dir`.
+pub fn build_dir(dir: &Path) -> PathBuf {
+    dir.join(&SOURCE_HASH[..16.min(SOURCE_HASH.len())])
+}
+
+/// Whether `p` was last modified more than `age` ago.
+fn older_than(p: &Path, age: std::time::Duration) -> bool {
+    std::fs::metadata(p)
+        .and_then(|m| m.modified())
+        .ok()
+        .and_then(|t| t.elapsed().ok())
+        .is_some_and(|e| e > age)
+}
+
+/// Remove from the cache `dir` what no command can use any more (best effort): other
+/// builds' folders untouched for [`STALE_BUILD_DAYS`] days, entries and temporary files of
+/// the flat layout, and this build's temporary files older than an hour.
+pub fn sweep(dir: &Path) {
+    let day = std::time::Duration::from_secs(86_400);
+    let hour = std::time::Duration::from_secs(3_600);
+    let here = build_dir(dir);
+    let Ok(children) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for c in children.flatten() {
+        let p = c.path();
+        let is_dir = c.file_type().is_ok_and(|t| t.is_dir());
+        if is_dir && p != here && older_than(&p, day * STALE_BUILD_DAYS as u32) {
+            let _ = std::fs::remove_dir_all(&p);
+        } else if !is_dir && p.extension().is_some_and(|e| e == "json" || e == "tmp") {
+            let _ = std::fs::remove_file(&p);
+        }
+    }
+    if let Ok(entries) = std::fs::read_dir(&here) {
+        for e in entries.flatten() {
+            let p = e.path();
+            if p.extension().is_some_and(|x| x == "tmp") && older_than(&p, hour) {
+                let _ = std::fs::remove_file(&p);
+            }
+        }
+    }
+}
+
 /// Read the payload stored under `key` in `dir`; `None` when absent or not to be trusted.
 pub fn read_entry(dir: &Path, key: &str) -> Option<String> {
-    let text = std::fs::read_to_string(dir.join(format!("{key}.json"))).ok()?;
+    let text = std::fs::read_to_string(build_dir(dir).join(format!("{key}.json"))).ok()?;
     let e: Entry = serde_json::from_str(&text).ok()?;
     (e.schema == SCHEMA && e.key == key && sha256_hex(e.payload.as_bytes()) == e.sha256)
         .then_some(e.payload)
@@ -90,11 +144,15 @@ pub fn write_entry(dir: &Path, key: &str, payload: String) {
         return;
     };
     let n = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    let tmp = dir.join(format!(".{key}.{}.{n}.tmp", std::process::id()));
-    if std::fs::create_dir_all(dir).is_ok()
+    if n == 0 {
+        sweep(dir);
+    }
+    let here = build_dir(dir);
+    let tmp = here.join(format!(".{key}.{}.{n}.tmp", std::process::id()));
+    let stored = std::fs::create_dir_all(&here).is_ok()
         && std::fs::write(&tmp, text).is_ok()
-        && std::fs::rename(&tmp, dir.join(format!("{key}.json"))).is_err()
-    {
+        && std::fs::rename(&tmp, here.join(format!("{key}.json"))).is_ok();
+    if !stored {
         let _ = std::fs::remove_file(&tmp);
     }
 }
