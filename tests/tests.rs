@@ -63,6 +63,19 @@ pub fn example_rows(keep: impl Fn(&str, &str) -> bool, extra_toml: &str) -> temp
             cases.push_str(line);
             cases.push('\n');
             std::fs::copy(src.join(f[0]), dir.path().join(f[0])).unwrap();
+            // Its continuation files (`name_2.out`, `name_1_1.out`: Fluent's restarts).
+            let (stem, ext) = f[0].rsplit_once('.').unwrap_or((f[0], ""));
+            for e in std::fs::read_dir(src.join("runs")).unwrap() {
+                let name = format!("runs/{}", e.unwrap().file_name().to_string_lossy());
+                let suffix = name
+                    .strip_prefix(stem)
+                    .and_then(|r| r.strip_suffix(&format!(".{ext}")))
+                    .and_then(|r| r.strip_prefix('_'));
+                let numbered = |r: &str| r.split('_').all(|t| t.parse::<u64>().is_ok());
+                if suffix.is_some_and(numbered) {
+                    std::fs::copy(src.join(&name), dir.path().join(&name)).unwrap();
+                }
+            }
         }
     }
     write(dir.path(), "cases.csv", &cases);
