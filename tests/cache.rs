@@ -129,36 +129,60 @@ fn the_cache_sweeps_other_builds_stale_folders_the_flat_layout_and_old_temporary
     let c = tmp.path().join("cache");
     let here = cache::build_dir(&c);
     std::fs::create_dir_all(&here).unwrap();
-    // Another build's folder untouched for 8 days, one used yesterday.
-    let (stale, recent) = (c.join("0123456789abcdef"), c.join("fedcba9876543210"));
-    for d in [&stale, &recent] {
+    let key = |d: char| d.to_string().repeat(64);
+    // Another build's folder untouched for 8 days, one used yesterday, and a stale one
+    // that also holds a file of the user's.
+    let (stale, recent, mixed) = (
+        c.join("0123456789abcdef"),
+        c.join("fedcba9876543210"),
+        c.join("00000000ffffffff"),
+    );
+    for d in [&stale, &recent, &mixed] {
         std::fs::create_dir_all(d).unwrap();
-        std::fs::write(d.join("k.json"), "{}").unwrap();
+        std::fs::write(d.join(format!("{}.json", key('a'))), "{}").unwrap();
     }
+    std::fs::write(mixed.join("notes.txt"), "mine").unwrap();
     age(&stale, cache::STALE_BUILD_DAYS + 1);
+    age(&mixed, cache::STALE_BUILD_DAYS + 1);
     age(&recent, 1);
     // The flat layout's entry and temporary file; this build's temporary files, one from a
-    // command killed two days ago and one being written now; one of this build's entries.
-    std::fs::write(c.join("old.json"), "{}").unwrap();
-    std::fs::write(c.join(".old.1.0.tmp"), "").unwrap();
-    let (killed, writing) = (here.join(".k.1.0.tmp"), here.join(".k.2.0.tmp"));
+    // command killed two days ago and one being written now; one of this build's entries;
+    // files of the user's that only look alike.
+    let (flat, flat_tmp) = (
+        c.join(format!("{}.json", key('b'))),
+        c.join(format!(".{}.1.0.tmp", key('b'))),
+    );
+    std::fs::write(&flat, "{}").unwrap();
+    std::fs::write(&flat_tmp, "").unwrap();
+    let (killed, writing) = (
+        here.join(format!(".{}.1.0.tmp", key('c'))),
+        here.join(format!(".{}.2.0.tmp", key('c'))),
+    );
     std::fs::write(&killed, "half").unwrap();
     std::fs::write(&writing, "half").unwrap();
     age(&killed, 2);
-    let entry = here.join("e.json");
+    let entry = here.join(format!("{}.json", key('d')));
     std::fs::write(&entry, "{}").unwrap();
+    let mine = [c.join("example.json"), c.join(".draft.tmp")];
+    for p in &mine {
+        std::fs::write(p, "mine").unwrap();
+    }
     cache::sweep(&c);
     assert!(!stale.exists(), "a stale build's folder is removed");
     assert!(
-        recent.join("k.json").exists(),
+        recent.join(format!("{}.json", key('a'))).exists(),
         "a build in use keeps its entries"
     );
-    assert!(!c.join("old.json").exists() && !c.join(".old.1.0.tmp").exists());
+    assert!(!flat.exists() && !flat_tmp.exists());
     assert!(
         !killed.exists(),
         "a killed command's temporary file is removed"
     );
     assert!(writing.exists() && entry.exists());
+    assert!(
+        mine.iter().all(|p| p.exists()) && mixed.join("notes.txt").exists(),
+        "a file the cache did not write is never removed"
+    );
     // A cache that does not exist yet is no error.
     cache::sweep(&tmp.path().join("none"));
 }

@@ -94,31 +94,70 @@ fn older_than(p: &Path, age: std::time::Duration) -> bool {
         .is_some_and(|e| e > age)
 }
 
+/// Whether `s` is `n` lower-case hex digits.
+fn hex(s: &str, n: usize) -> bool {
+    s.len() == n
+        && s.bytes()
+            .all(|b| b.is_ascii_digit() || (b'a'..=b'f').contains(&b))
+}
+
+/// What the cache itself names a file: an entry `KEY.json`, or the temporary
+/// `.KEY.PID.N.tmp` it is written through (KEY 64 hex digits).
+#[derive(PartialEq)]
+enum CacheFile {
+    Entry,
+    Temporary,
+}
+
+fn cache_file(name: &str) -> Option<CacheFile> {
+    if name.strip_suffix(".json").is_some_and(|k| hex(k, 64)) {
+        return Some(CacheFile::Entry);
+    }
+    let parts: Vec<&str> = name
+        .strip_prefix('.')?
+        .strip_suffix(".tmp")?
+        .split('.')
+        .collect();
+    let numbers = |t: &&str| !t.is_empty() && t.bytes().all(|b| b.is_ascii_digit());
+    (parts.len() == 3 && hex(parts[0], 64) && parts[1..].iter().all(numbers))
+        .then_some(CacheFile::Temporary)
+}
+
+/// The files of folder `d` with what the cache names them (`None`: not the cache's).
+fn files_of(d: &Path) -> Vec<(PathBuf, Option<CacheFile>)> {
+    std::fs::read_dir(d)
+        .map(|it| {
+            it.flatten()
+                .map(|e| (e.path(), cache_file(&e.file_name().to_string_lossy())))
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
 /// Remove from the cache `dir` what no command can use any more (best effort): other
 /// builds' folders untouched for [`STALE_BUILD_DAYS`] days, entries and temporary files of
-/// the flat layout, and this build's temporary files older than an hour.
+/// the flat layout, and this build's temporary files older than an hour. Only what the
+/// cache names is removed (a build folder only when it holds nothing else), so a
+/// `--cache-dir` pointed at a folder of the user's own files deletes none of them.
 pub fn sweep(dir: &Path) {
     let day = std::time::Duration::from_secs(86_400);
     let hour = std::time::Duration::from_secs(3_600);
     let here = build_dir(dir);
-    let Ok(children) = std::fs::read_dir(dir) else {
-        return;
-    };
-    for c in children.flatten() {
-        let p = c.path();
-        let is_dir = c.file_type().is_ok_and(|t| t.is_dir());
-        if is_dir && p != here && older_than(&p, day * STALE_BUILD_DAYS as u32) {
-            let _ = std::fs::remove_dir_all(&p);
-        } else if !is_dir && p.extension().is_some_and(|e| e == "json" || e == "tmp") {
+    for (p, kind) in files_of(dir) {
+        let name = p.file_name().map(|n| n.to_string_lossy().into_owned());
+        if p.is_dir() {
+            let build = name.is_some_and(|n| hex(&n, 16));
+            let stale = p != here && build && older_than(&p, day * STALE_BUILD_DAYS as u32);
+            if stale && files_of(&p).iter().all(|(_, k)| k.is_some()) {
+                let _ = std::fs::remove_dir_all(&p);
+            }
+        } else if kind.is_some() {
             let _ = std::fs::remove_file(&p);
         }
     }
-    if let Ok(entries) = std::fs::read_dir(&here) {
-        for e in entries.flatten() {
-            let p = e.path();
-            if p.extension().is_some_and(|x| x == "tmp") && older_than(&p, hour) {
-                let _ = std::fs::remove_file(&p);
-            }
+    for (p, kind) in files_of(&here) {
+        if kind == Some(CacheFile::Temporary) && older_than(&p, hour) {
+            let _ = std::fs::remove_file(&p);
         }
     }
 }
