@@ -20,6 +20,16 @@ fn hydrofit(args: &[&dyn AsRef<std::ffi::OsStr>]) -> Output {
     c.output().unwrap()
 }
 
+/// `hydrofit refit NEW --previous PREVIOUS -o OUT EXTRA...`.
+fn refit(new: &Path, previous: &Path, out: &Path, extra: &[&str]) -> Output {
+    let mut args: Vec<&dyn AsRef<std::ffi::OsStr>> =
+        vec![&"refit", &new, &"--previous", &previous, &"-o", &out];
+    for e in extra {
+        args.push(e);
+    }
+    hydrofit(&args)
+}
+
 fn ok(o: &Output) -> String {
     assert!(
         o.status.success(),
@@ -111,14 +121,7 @@ fn adding_a_rudder_angle_leaves_every_other_set_byte_identical_and_refit_all_fit
         out.path().join("full.json"),
     );
     ok(&hydrofit(&[&"fit", &old, &"--allow-partial", &"-o", &prev]));
-    let text = ok(&hydrofit(&[
-        &"refit",
-        &new,
-        &"--previous",
-        &prev,
-        &"-o",
-        &carried,
-    ]));
+    let text = ok(&refit(&new, &prev, &carried, &[]));
     assert!(text.contains("Sets added: rudder -10 deg, u+"), "{text}");
     assert!(text.contains("**0 changed**"), "{text}");
     let (p, c) = (read(&prev), read(&carried));
@@ -156,16 +159,7 @@ fn adding_a_rudder_angle_leaves_every_other_set_byte_identical_and_refit_all_fit
     // A refit of the refit keeps the chain, and the first batch's points (no origin) keep
     // their files, found under the chain's first batch.
     let again = out.path().join("again.json");
-    ok(&hydrofit(&[
-        &"refit",
-        &new,
-        &"--previous",
-        &carried,
-        &"-o",
-        &again,
-        &"--replace",
-        &"newer",
-    ]));
+    ok(&refit(&new, &carried, &again, &["--replace", "newer"]));
     let g = read(&again);
     let chain = &g.provenance.refit.as_ref().unwrap().previous;
     assert_eq!(
@@ -183,15 +177,7 @@ fn adding_a_rudder_angle_leaves_every_other_set_byte_identical_and_refit_all_fit
     assert_eq!(first_batch(&g), first_batch(&c));
     // Every set fitted again gives the fit of the whole batch: the same points, the same
     // noise model (re-estimated over the union), the same coefficients.
-    ok(&hydrofit(&[
-        &"refit",
-        &new,
-        &"--previous",
-        &prev,
-        &"-o",
-        &all,
-        &"--refit-all",
-    ]));
+    ok(&refit(&new, &prev, &all, &["--refit-all"]));
     ok(&hydrofit(&[&"fit", &example, &"-o", &full]));
     let (a, f) = (read(&all), read(&full));
     assert_eq!(a.noise_model, f.noise_model);
@@ -221,14 +207,7 @@ fn repeats_that_disagree_are_refused_naming_both_files_and_replace_newer_records
     });
     assert_eq!(n, 10);
     let new = parent.path().join("remeshed");
-    let refused = hydrofit(&[
-        &"refit",
-        &new,
-        &"--previous",
-        &prev,
-        &"-o",
-        &out.path().join("x.json"),
-    ]);
+    let refused = refit(&new, &prev, &out.path().join("x.json"), &[]);
     assert_eq!(refused.status.code(), Some(2));
     let err = String::from_utf8_lossy(&refused.stderr);
     assert!(
@@ -242,16 +221,7 @@ fn repeats_that_disagree_are_refused_naming_both_files_and_replace_newer_records
     );
     assert!(!out.path().join("x.json").exists());
     let replaced = out.path().join("replaced.json");
-    let text = ok(&hydrofit(&[
-        &"refit",
-        &new,
-        &"--previous",
-        &prev,
-        &"-o",
-        &replaced,
-        &"--replace",
-        &"newer",
-    ]));
+    let text = ok(&refit(&new, &prev, &replaced, &["--replace", "newer"]));
     assert!(text.contains("10 point(s) replaced"), "{text}");
     let f = read(&replaced);
     let rec = f.provenance.refit.as_ref().unwrap();
@@ -321,14 +291,7 @@ fn repeats_that_agree_are_fitted_beside_their_originals_and_a_listed_run_must_re
     assert_eq!(n, 5);
     let new = parent.path().join("repeat");
     let both = out.path().join("both.json");
-    let text = ok(&hydrofit(&[
-        &"refit",
-        &new,
-        &"--previous",
-        &prev,
-        &"-o",
-        &both,
-    ]));
+    let text = ok(&refit(&new, &prev, &both, &[]));
     assert!(
         text.contains("5 repeat(s) fitted beside their originals"),
         "{text}"
@@ -355,14 +318,7 @@ fn repeats_that_agree_are_fitted_beside_their_originals_and_a_listed_run_must_re
         ),
     )
     .unwrap();
-    let o = hydrofit(&[
-        &"refit",
-        &new,
-        &"--previous",
-        &prev,
-        &"-o",
-        &out.path().join("y.json"),
-    ]);
+    let o = refit(&new, &prev, &out.path().join("y.json"), &[]);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
@@ -389,28 +345,14 @@ fn repeats_that_agree_are_fitted_beside_their_originals_and_a_listed_run_must_re
     )
     .unwrap();
     let listed = out.path().join("listed.json");
-    ok(&hydrofit(&[
-        &"refit",
-        &new,
-        &"--previous",
-        &prev,
-        &"-o",
-        &listed,
-    ]));
+    ok(&refit(&new, &prev, &listed, &[]));
     let rec = read(&listed).provenance.refit.unwrap();
     assert_eq!(rec.replaced.len(), 1);
     assert_eq!(rec.replaced[0].reason, "listed");
     assert_eq!(rec.repeats.len(), 4);
     // Points at another water density are not fitted together.
     std::fs::write(new.join("batch.toml"), toml.replacen("1025.0", "998.0", 1)).unwrap();
-    let o = hydrofit(&[
-        &"refit",
-        &new,
-        &"--previous",
-        &prev,
-        &"-o",
-        &out.path().join("z.json"),
-    ]);
+    let o = refit(&new, &prev, &out.path().join("z.json"), &[]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("density"));
 }
