@@ -95,7 +95,7 @@ fn older_than(p: &Path, age: std::time::Duration) -> bool {
 }
 
 /// Whether `s` is `n` lower-case hex digits.
-fn hex(s: &str, n: usize) -> bool {
+fn is_hex(s: &str, n: usize) -> bool {
     s.len() == n
         && s.bytes()
             .all(|b| b.is_ascii_digit() || (b'a'..=b'f').contains(&b))
@@ -110,7 +110,7 @@ enum CacheFile {
 }
 
 fn cache_file(name: &str) -> Option<CacheFile> {
-    if name.strip_suffix(".json").is_some_and(|k| hex(k, 64)) {
+    if name.strip_suffix(".json").is_some_and(|k| is_hex(k, 64)) {
         return Some(CacheFile::Entry);
     }
     let parts: Vec<&str> = name
@@ -119,7 +119,7 @@ fn cache_file(name: &str) -> Option<CacheFile> {
         .split('.')
         .collect();
     let numbers = |t: &&str| !t.is_empty() && t.bytes().all(|b| b.is_ascii_digit());
-    (parts.len() == 3 && hex(parts[0], 64) && parts[1..].iter().all(numbers))
+    (parts.len() == 3 && is_hex(parts[0], 64) && parts[1..].iter().all(numbers))
         .then_some(CacheFile::Temporary)
 }
 
@@ -146,7 +146,7 @@ pub fn sweep(dir: &Path) {
     for (p, kind) in files_of(dir) {
         let name = p.file_name().map(|n| n.to_string_lossy().into_owned());
         if p.is_dir() {
-            let build = name.is_some_and(|n| hex(&n, 16));
+            let build = name.is_some_and(|n| is_hex(&n, 16));
             let stale = p != here && build && older_than(&p, day * STALE_BUILD_DAYS as u32);
             if stale && files_of(&p).iter().all(|(_, k)| k.is_some()) {
                 let _ = std::fs::remove_dir_all(&p);
@@ -231,7 +231,7 @@ fn sha256_of_file(p: &Path) -> Result<String> {
             Err(e) => return Err(Error::io(p, e)),
         }
     }
-    Ok(h.finalize().iter().map(|b| format!("{b:02x}")).collect())
+    Ok(super::sample::hex(&h.finalize()))
 }
 
 /// The key of a run (see the module's comment); reads and hashes its files.

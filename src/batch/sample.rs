@@ -131,17 +131,21 @@ impl Sample {
     }
 }
 
+/// A digest as lower-case hex.
+pub fn hex(digest: &[u8]) -> String {
+    digest.iter().map(|b| format!("{b:02x}")).collect()
+}
+
 /// SHA-256 of bytes, lower-case hex.
 pub fn sha256_hex(bytes: &[u8]) -> String {
-    let d = Sha256::digest(bytes);
-    d.iter().map(|b| format!("{b:02x}")).collect()
+    hex(&Sha256::digest(bytes))
 }
 
 /// The input `path` (named relative to `dir`) with the SHA-256 `digest` of its bytes.
 pub(crate) fn input_file(dir: &Path, path: &Path, digest: &[u8]) -> InputFile {
     InputFile {
         file: relative(dir, path),
-        sha256: digest.iter().map(|b| format!("{b:02x}")).collect(),
+        sha256: hex(digest),
     }
 }
 
