@@ -1,10 +1,13 @@
 //! Ingest at the speed of the disk (plain harness, release build): `cargo bench --bench
-//! ingest`. Writes a batch of four transient report files of 10^6 rows each (iteration and
-//! six force and moment columns at 17 significant digits, as Fluent's `%.16g` writes them,
-//! 155 MB each, 620 MB in all), then times `hydrofit --no-cache ingest` of it as a user runs
-//! it, with its peak resident memory (`/usr/bin/time -f %M`), the median of three: MB/s over
-//! the files' bytes and the peak in MB. Then the same with the cache on, first and second
-//! read.
+//! ingest`. Two batches, each timed as `hydrofit --no-cache ingest` as a user runs it, with
+//! its peak resident memory (`/usr/bin/time -f %M`), the median of three: MB/s over the
+//! files' bytes and the peak in MB.
+//!
+//! - Decaying oscillations: four report files of 10^6 rows each (iteration and six force and
+//!   moment columns at 17 significant digits, as Fluent's `%.16g` writes them, 155 MB each,
+//!   620 MB in all); then the same with the cache on, first and second read.
+//! - Realistic: six report files of 10^6 rows of a converged value with noise printed as
+//!   `%.9g` (about 90 MB each), one of them with a level change at 60 % of its run.
 
 use std::io::Write;
 use std::path::Path;
@@ -38,6 +41,62 @@ fn write_run(path: &Path, seed: u64) -> u64 {
             let v = m * (1.0 + 0.05 * (-t / 2e4).exp() * (t / (30.0 + c as f64)).sin())
                 + 1e-4 * noise();
             write!(w, " {v:.16e}").unwrap();
+        }
+        writeln!(w).unwrap();
+    }
+    w.flush().unwrap();
+    std::fs::metadata(path).unwrap().len()
+}
+
+/// `v` as C's `%.9g` prints it: nine significant digits, trailing zeros dropped, an
+/// exponent only for very small or large values.
+fn g9(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let e = v.abs().log10().floor() as i32;
+    if !(-4..9).contains(&e) {
+        return format!("{v:.8e}");
+    }
+    let s = format!("{v:.*}", (8 - e).max(0) as usize);
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+/// One realistic report file of `ROWS` rows: each column a converged value with noise of
+/// 2e-4 of it, `%.9g`; with `step`, the values 5 % lower before row `0.6 ROWS`.
+fn write_realistic(path: &Path, seed: u64, step: bool) -> u64 {
+    let mut w = std::io::BufWriter::with_capacity(1 << 20, std::fs::File::create(path).unwrap());
+    writeln!(w, "\"force-mom-rfile\"").unwrap();
+    writeln!(w, "\"Iteration\" \"force-x etc..\"").unwrap();
+    writeln!(
+        w,
+        "(\"Iteration\" \"force-x\" \"force-y\" \"force-z\" \"moment-x\" \"moment-y\" \"moment-z\")"
+    )
+    .unwrap();
+    let mut s = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+    let mut noise = || {
+        // The sum of four uniforms: near enough to a normal of sd 0.577.
+        let mut t = 0.0;
+        for _ in 0..4 {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            t += (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+        }
+        t
+    };
+    let means: [f64; 6] = [-3.1, 0.21, 0.43, 0.052, -0.31, 0.024];
+    let at = ROWS * 3 / 5;
+    for i in 1..=ROWS {
+        write!(w, "{i}").unwrap();
+        for m in means {
+            let level = if step && i < at { 0.95 * m } else { m };
+            let v = level + 3.5e-4 * m.abs() * noise();
+            write!(w, " {}", g9(v)).unwrap();
         }
         writeln!(w).unwrap();
     }
@@ -110,6 +169,39 @@ fn main() {
         second.0,
         mb / second.0,
         second.1
+    );
+    if std::env::var_os("HYDROFIT_BENCH_KEEP").is_none() {
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+    realistic();
+}
+
+/// The realistic batch: six runs of a converged value with noise, one with a step.
+fn realistic() {
+    let dir = std::env::temp_dir().join("hydrofit-bench-ingest-realistic");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("runs")).unwrap();
+    let mut cases = String::from("file,rudder_deg,axis,direction,speed_mps\n");
+    let mut bytes = 0;
+    for k in 0..6 {
+        let name = format!("runs/r0_xpos_{k}.out");
+        bytes += write_realistic(&dir.join(&name), k as u64 + 11, k == 2);
+        cases.push_str(&format!("{name},0,x,+,{}\n", 0.3 * (k + 1) as f64));
+    }
+    std::fs::write(dir.join("cases.csv"), cases).unwrap();
+    std::fs::write(dir.join("batch.toml"), "[grid]\nallow_partial = true\n").unwrap();
+    let mb = bytes as f64 / 1e6;
+    let out = dir.join("samples.csv");
+    let fresh = median(
+        (0..3)
+            .map(|_| measure(&[&"--no-cache", &"ingest", &dir, &"-o", &out]))
+            .collect(),
+    );
+    println!(
+        "ingest of 6 realistic report files (%.9g, one with a step), {mb:.0} MB, no cache: {:.2} s, {:.0} MB/s, peak {:.0} MB",
+        fresh.0,
+        mb / fresh.0,
+        fresh.1
     );
     if std::env::var_os("HYDROFIT_BENCH_KEEP").is_none() {
         let _ = std::fs::remove_dir_all(&dir);

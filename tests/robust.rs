@@ -156,6 +156,10 @@ struct Campaign {
     drifting_excluded: usize,
     drifting_used: Vec<String>,
     steady_excluded: usize,
+    /// Runs made with a level change in a history (not prints), and of those the runs whose
+    /// samples report a step.
+    stepped: usize,
+    stepped_found: usize,
 }
 
 fn campaign(opts: &SynthOptions) -> Campaign {
@@ -175,10 +179,16 @@ fn campaign(opts: &SynthOptions) -> Campaign {
         drifting_excluded: 0,
         drifting_used: Vec::new(),
         steady_excluded: 0,
+        stepped: 0,
+        stepped_found: 0,
     };
     for (s, r) in b.samples.iter().zip(&truth.runs) {
         assert_eq!(s.case.file, r.file);
         let excluded = s.status == Status::NotConverged;
+        if r.step.is_some() && s.format != hydrofit::batch::RunFormat::ForceReport {
+            c.stepped += 1;
+            c.stepped_found += usize::from(!s.segment.steps.is_empty());
+        }
         match (r.history.as_deref() == Some("drifts"), excluded) {
             (true, true) => c.drifting_excluded += 1,
             (true, false) => c
@@ -230,9 +240,16 @@ fn assert_fifty_calibrated(what: &str, seeds: &[u64], results: &[Campaign]) {
     let zero_se: usize = results.iter().map(|c| c.zero_se).sum();
     let drifting_excluded: usize = results.iter().map(|c| c.drifting_excluded).sum();
     let steady_excluded: Vec<usize> = results.iter().map(|c| c.steady_excluded).collect();
+    let stepped: usize = results.iter().map(|c| c.stepped).sum();
+    let found: usize = results.iter().map(|c| c.stepped_found).sum();
     eprintln!(
-        "{what}: {} terms, within 2 se {within2:.4}, largest |z| {max:.2}, se of 0: {zero_se}; drifting runs left out {drifting_excluded}, runs that do not drift left out per campaign {steady_excluded:?}",
+        "{what}: {} terms, within 2 se {within2:.4}, largest |z| {max:.2}, se of 0: {zero_se}; drifting runs left out {drifting_excluded}, runs that do not drift left out per campaign {steady_excluded:?}; histories with a level change {stepped}, their step found in {found}",
         z.len()
+    );
+    // One run in ten has a level change: nearly every one in a history is seen.
+    assert!(
+        found as f64 >= 0.9 * stepped as f64,
+        "{what}: steps found in {found} of {stepped} histories"
     );
     assert!(within2 >= 0.93, "{what}: within 2 se {within2}");
     assert!(max < 5.5, "{what}: largest |z| {max}");

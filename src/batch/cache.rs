@@ -24,7 +24,7 @@ use super::config::BatchConfig;
 use super::convergence::WindowStats;
 use super::files::DirIndex;
 use super::manifest::Case;
-use super::sample::{sha256_hex, InputFile, RunFormat, Sample, Status};
+use super::sample::{sha256_hex, InputFile, RunFormat, Sample, Segment, Status};
 use crate::error::{Error, Result};
 use hydrosim::frame::Vec3;
 use serde::{Deserialize, Serialize};
@@ -213,6 +213,7 @@ struct Extracted {
     rel_uncertainty: f64,
     status: Status,
     notes: Vec<String>,
+    segment: Segment,
 }
 
 /// SHA-256 (hex) of a file's bytes, read 1 MiB at a time (a 10^6-row history is never
@@ -295,6 +296,7 @@ pub(super) fn get(dir: &Path, key: &str, case: &Case) -> Option<Sample> {
         rel_uncertainty: x.rel_uncertainty,
         status: x.status,
         notes: x.notes,
+        segment: x.segment,
         origin: None,
     })
 }
@@ -316,6 +318,7 @@ pub(super) fn put(dir: &Path, key: &str, s: &Sample) {
         rel_uncertainty: s.rel_uncertainty,
         status: s.status,
         notes: s.notes.clone(),
+        segment: s.segment.clone(),
     };
     if let Ok(text) = serde_json::to_string(&x) {
         write_entry(dir, key, text);

@@ -15,7 +15,8 @@ use super::files::DirIndex;
 use super::frame::{CfdVec, FrameMap};
 use super::histories::{read_part, Histories};
 use super::judge::{judge, pool_print_spread, status_of, Values};
-use super::sample::{InputFile, RunFormat, Sample, Status};
+use super::sample::{InputFile, RunFormat, Sample, Segment, Status};
+use super::segment::last_segment;
 use crate::error::{Error, Result};
 use hydrosim::frame::{cross, ForceComponent, Vec3};
 use std::path::Path;
@@ -63,15 +64,20 @@ fn read_run(
     Ok((format, inputs, h))
 }
 
-/// The window statistics of every needed CFD component and the raw values (window means,
-/// or the chosen print); whether the values are a history or force-report prints.
-fn windows(
-    h: &mut Histories,
-    need: [bool; 6],
-    cfg: &BatchConfig,
-    path: &Path,
-) -> Result<([Option<WindowStats>; 6], [f64; 6], Values)> {
+/// What a run's windows give: per needed CFD component its window statistics and raw value
+/// (the window mean, or the chosen print), whether the values are a history or
+/// force-report prints, and the segment that was judged.
+struct Windows {
+    stats: [Option<WindowStats>; 6],
+    raw: [f64; 6],
+    values: Values,
+    segment: Segment,
+}
+
+/// The windows of every needed CFD component within the run's last steady segment.
+fn windows(h: &mut Histories, need: [bool; 6], cfg: &BatchConfig, path: &Path) -> Result<Windows> {
     let conv = &cfg.convergence;
+    let (segment, starts) = last_segment(h, need, cfg);
     let mut stats: [Option<WindowStats>; 6] = Default::default();
     let mut raw = [0.0; 6];
     let mut values = Values::History;
@@ -92,7 +98,7 @@ fn windows(
         } else {
             (conv.window_fraction, conv.min_samples, conv.rule)
         };
-        let mut s = window_stats_by(&hist.x, &hist.y, rule, fraction, min_samples)
+        let mut s = window_stats_by(&hist.x, &hist.y, rule, fraction, min_samples, starts[c])
             .ok_or_else(|| Error::format(path, None, format!("no values for {}", COMPONENTS[c])))?;
         if let Some(v) = hist.value {
             // One print is the value: its uncertainty is the spread of the prints (or the
@@ -104,7 +110,12 @@ fn windows(
         }
         stats[c] = Some(s);
     }
-    Ok((stats, raw, values))
+    Ok(Windows {
+        stats,
+        raw,
+        values,
+        segment,
+    })
 }
 
 /// Read one run and reduce it to a sample.
@@ -118,7 +129,12 @@ pub(super) fn extract(
 ) -> Result<Sample> {
     let path = case.path.clone();
     let (format, inputs, mut h) = read_run(dir, &case, cfg, index)?;
-    let (mut stats, raw, values) = windows(&mut h, needed_cfd(cfg, frame), cfg, &path)?;
+    let Windows {
+        mut stats,
+        raw,
+        values,
+        segment,
+    } = windows(&mut h, needed_cfd(cfg, frame), cfg, &path)?;
     let verdict = judge(&stats, values, cfg, z_trend);
     // Prints that oscillate beyond the tolerance are bounded per component by their own
     // range (`status_of`): pooling one component's oscillation into the others would bury
@@ -127,37 +143,21 @@ pub(super) fn extract(
         pool_print_spread(&mut stats, verdict.f_scale, verdict.m_scale);
     }
     let mut notes = h.notes;
-    let status = status_of(&mut stats, &verdict, values, cfg, &mut notes);
+    if !segment.steps.is_empty() {
+        notes.push(format!(
+            "judged after the last level change: steps at {} {}",
+            segment.index_word(),
+            segment.describe()
+        ));
+    }
+    let status = status_of(&mut stats, &verdict, values, cfg, &segment, &mut notes);
     let u_raw: [f64; 6] = std::array::from_fn(|c| stats[c].map_or(0.0, |s| s.uncertainty));
     let p_raw: [f64; 6] = std::array::from_fn(|c| stats[c].map_or(0.0, |s| s.precision));
     let centre_cfd = h.centre.or(cfg.moments.centre_m).unwrap_or([0.0; 3]);
     let r_c = frame.point_to_body(CfdVec(centre_cfd));
     let body = to_body(raw, u_raw, r_c, frame, cfg, &path)?;
     let precision = to_body(raw, p_raw, r_c, frame, cfg, &path)?.1;
-    let mut v_cfd = [0.0; 3];
-    v_cfd[case.axis.index()] = case.direction.sign() * case.speed_mps;
-    let v_b = frame.to_body(CfdVec(v_cfd));
-    let mut velocity = match cfg.velocity {
-        VelocityMeaning::Inflow => v_b.map(|v| if v == 0.0 { 0.0 } else { -v }),
-        VelocityMeaning::Body => v_b,
-    };
-    let mut rates = [0.0; 3];
-    if case.motion.is_combined() {
-        // The row's inflow is the forward motion: it must be ahead along body x.
-        if !(velocity[0] > 0.0 && velocity[1] == 0.0 && velocity[2] == 0.0) {
-            return Err(Error::invalid(
-                dir.join("cases.csv"),
-                Some(case.line),
-                format!(
-                    "a combined-motion run ({}) needs its axis and direction to be the forward motion (body u > 0), found body velocity {velocity:?} from axis {}{}",
-                    case.motion.describe(),
-                    case.axis,
-                    case.direction.symbol()
-                ),
-            ));
-        }
-        (velocity, rates) = case.motion.velocity(case.speed_mps);
-    }
+    let (velocity, rates) = body_motion(dir, &case, cfg, frame)?;
     let measured = std::array::from_fn(|i| cfg.is_measured(ForceComponent::ALL[i]));
     Ok(Sample {
         case,
@@ -184,8 +184,45 @@ pub(super) fn extract(
             .fold(verdict.rel_uncertainty, f64::max),
         status,
         notes,
+        segment,
         origin: None,
     })
+}
+
+/// The run's body velocity relative to the water (m/s) and rotation rates (rad/s), body
+/// frame: the inflow (or body velocity) of its axis and direction, or for a combined-motion
+/// run its motion at the resultant speed, whose forward motion must be ahead along body x.
+fn body_motion(
+    dir: &Path,
+    case: &super::manifest::Case,
+    cfg: &BatchConfig,
+    frame: &FrameMap,
+) -> Result<(Vec3, Vec3)> {
+    let mut v_cfd = [0.0; 3];
+    v_cfd[case.axis.index()] = case.direction.sign() * case.speed_mps;
+    let v_b = frame.to_body(CfdVec(v_cfd));
+    let velocity = match cfg.velocity {
+        VelocityMeaning::Inflow => v_b.map(|v| if v == 0.0 { 0.0 } else { -v }),
+        VelocityMeaning::Body => v_b,
+    };
+    let rates = [0.0; 3];
+    if case.motion.is_combined() {
+        // The row's inflow is the forward motion: it must be ahead along body x.
+        if !(velocity[0] > 0.0 && velocity[1] == 0.0 && velocity[2] == 0.0) {
+            return Err(Error::invalid(
+                dir.join("cases.csv"),
+                Some(case.line),
+                format!(
+                    "a combined-motion run ({}) needs its axis and direction to be the forward motion (body u > 0), found body velocity {velocity:?} from axis {}{}",
+                    case.motion.describe(),
+                    case.axis,
+                    case.direction.symbol()
+                ),
+            ));
+        }
+        return Ok(case.motion.velocity(case.speed_mps));
+    }
+    Ok((velocity, rates))
 }
 
 /// Rotate CFD-frame values and their uncertainties to the body frame and move the moments

@@ -29,6 +29,8 @@ pub(super) struct History {
     pub(super) prints: bool,
     /// Index of the file it came from, in the run's file list.
     pub(super) file: usize,
+    /// `x` is the flow time (s), not an iteration or time-step count.
+    pub(super) flow_time: bool,
 }
 
 /// What the files of a run give: per CFD component, its history if any file has it.
@@ -123,11 +125,11 @@ fn from_report(
     }
     // A transient run's history is in flow time when the file has it: the trend and the
     // decay fit are then least squares in time, right for unequal time steps.
-    let x: std::sync::Arc<[f64]> = match rf
+    let time_col = rf
         .columns
         .iter()
-        .position(|c| c.eq_ignore_ascii_case("flow-time"))
-    {
+        .position(|c| c.eq_ignore_ascii_case("flow-time"));
+    let x: std::sync::Arc<[f64]> = match time_col {
         Some(t) => rf.values[t][start..].into(),
         None => rf.index[start..]
             .iter()
@@ -153,6 +155,7 @@ fn from_report(
             x: x.clone(),
             y,
             file,
+            flow_time: time_col.is_some(),
             ..History::default()
         });
     }
@@ -356,6 +359,7 @@ fn prints_of(v: &[Vec3], cfg: &BatchConfig, file: usize) -> [History; 3] {
         value: Some(v[pick][c]),
         prints: true,
         file,
+        flow_time: false,
     })
 }
 

@@ -6,7 +6,7 @@
 use super::columns::COMPONENTS;
 use super::config::{BatchConfig, ConvergenceConfig};
 use super::convergence::{WindowRule, WindowStats};
-use super::sample::Status;
+use super::sample::{Segment, Status};
 use hydrosim::frame::ForceComponent;
 
 /// What a run's values are: a solver history, or a force report's few prints.
@@ -258,6 +258,7 @@ pub(super) fn status_of(
     verdict: &Verdict,
     values: Values,
     cfg: &BatchConfig,
+    segment: &Segment,
     notes: &mut Vec<String>,
 ) -> Status {
     let conv = &cfg.convergence;
@@ -290,10 +291,15 @@ pub(super) fn status_of(
         notes.push("uncertainty taken as (half-range + drift) of the prints / sqrt(3)".to_string());
     } else if values == Values::History && n < conv.min_samples {
         status = Status::NotConverged;
-        notes.push(format!(
-            "window has {n} samples, fewer than {}",
-            conv.min_samples
-        ));
+        notes.push(match segment.start {
+            // The segment after the last step is all there is to judge.
+            Some(at) => format!(
+                "{n} samples after the step at {} {at}, {} needed",
+                segment.index_word(),
+                conv.min_samples
+            ),
+            None => format!("window has {n} samples, fewer than {}", conv.min_samples),
+        });
     }
     status
 }

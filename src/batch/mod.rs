@@ -17,6 +17,7 @@ mod histories;
 mod judge;
 pub mod manifest;
 mod sample;
+mod segment;
 pub mod table;
 
 use crate::error::{Error, Result};
@@ -26,7 +27,7 @@ use hydrosim::frame::ForceComponent;
 use hydrosim::hull::Hull;
 use manifest::{Case, CaseKey};
 use sample::hash_file;
-pub use sample::{sha256_hex, InputFile, RunFormat, Sample, Status};
+pub use sample::{sha256_hex, InputFile, RunFormat, Sample, Segment, Status, StepFound};
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 

@@ -75,6 +75,60 @@ pub struct InputFile {
     pub sha256: String,
 }
 
+/// One level change found in a run's history (`batch::convergence::steps`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct StepFound {
+    /// The history's index at the first sample of the new level: the iteration or time
+    /// step, or the flow time (s) of a history written against time.
+    pub at: f64,
+    /// The largest change of a component across the step, relative to the run's scale of
+    /// its kind (force or moment), with its sign.
+    pub rel_size: f64,
+    /// The CFD component (fx .. mz, 0-5) that changed most.
+    pub component: usize,
+}
+
+/// The part of a run's history that was judged: the segment after its last level change.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Segment {
+    /// The history's index at the segment's first sample (`None`: the whole history, no
+    /// step was found).
+    pub start: Option<f64>,
+    /// Every level change found, in order.
+    pub steps: Vec<StepFound>,
+    /// The history's index is the flow time (s), not an iteration or time-step count.
+    pub flow_time: bool,
+}
+
+impl Segment {
+    /// The steps in words: `401 (+9.80 % fx); 650 (-1.20 % mz)`.
+    pub fn describe(&self) -> String {
+        let names = super::columns::COMPONENTS;
+        let list: Vec<String> = self
+            .steps
+            .iter()
+            .map(|s| {
+                format!(
+                    "{} ({:+.2} % {})",
+                    s.at,
+                    100.0 * s.rel_size,
+                    names[s.component.min(5)]
+                )
+            })
+            .collect();
+        list.join("; ")
+    }
+
+    /// What the history's index counts, in words: `iteration` or `flow time`.
+    pub fn index_word(&self) -> &'static str {
+        if self.flow_time {
+            "flow time"
+        } else {
+            "iteration"
+        }
+    }
+}
+
 /// The converged result of one run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Sample {
@@ -112,6 +166,9 @@ pub struct Sample {
     pub status: Status,
     /// Why the status is not `Converged`, and other notes (restarts, truncated rows).
     pub notes: Vec<String>,
+    /// The segment of the history that was judged and the level changes before it (empty
+    /// for force-report prints, which are too few to search).
+    pub segment: Segment,
     /// The batch and files of the run's point, written with the point into the coefficient
     /// file: set by a refit, which fits runs of several batches together (`None`: a plain
     /// fit's run, or a point of the refit chain's first batch).

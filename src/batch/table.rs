@@ -17,7 +17,9 @@ fn polars_err(path: &Path, e: PolarsError) -> Error {
 /// `X Y Z K M N` (N, N m; body frame about CO), status, diagnostics per raw CFD component
 /// (`<c>_std`, `<c>_half_range`, `<c>_drift`, `<c>_n`, window `<c>_start`, effective
 /// samples `<c>_n_eff`, trend `<c>_trend_t`), the uncertainties `u_X` .. `u_N` (N, N m),
-/// notes, input files and SHA-256.
+/// the judged segment's first index (`segment_start`: iteration, time step or flow time;
+/// empty without a step) and every level change found (`steps`: `at (relative size
+/// component)`), notes, input files and SHA-256.
 pub fn samples_frame(samples: &[Sample]) -> PolarsResult<DataFrame> {
     let s = samples;
     let mut cols: Vec<Column> = vec![
@@ -49,6 +51,13 @@ pub fn samples_frame(samples: &[Sample]) -> PolarsResult<DataFrame> {
     cols.push(real(s, "rel_half_range", |x| x.rel_half_range));
     cols.push(real(s, "rel_drift", |x| x.rel_drift));
     cols.push(real(s, "rel_uncertainty", |x| x.rel_uncertainty));
+    cols.push(Column::new(
+        "segment_start".into(),
+        s.iter()
+            .map(|x| x.segment.start)
+            .collect::<Vec<Option<f64>>>(),
+    ));
+    cols.push(text(s, "steps", |x| x.segment.describe()));
     for (c, name) in super::columns::COMPONENTS.iter().enumerate() {
         cols.push(real(s, &format!("{name}_std"), |x| x.stats[c].std));
         cols.push(real(s, &format!("{name}_half_range"), |x| {

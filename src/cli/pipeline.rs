@@ -12,6 +12,21 @@ use std::path::{Path, PathBuf};
 /// The seed of the realistic batch `run` makes and fits.
 pub const REALISTIC_SEED: u64 = 13;
 
+/// The summary's line on the runs judged after a level change (empty when there are none).
+fn level_changes(b: &Batch) -> String {
+    let n = b
+        .samples
+        .iter()
+        .filter(|x| !x.segment.steps.is_empty())
+        .count();
+    if n == 0 {
+        return String::new();
+    }
+    format!(
+        "level changes: {n} run(s) judged on the segment after their last step (segment_start and steps in the samples table)\n"
+    )
+}
+
 /// A human summary of an ingested batch.
 pub fn summary(b: &Batch) -> String {
     let mut s = String::new();
@@ -54,6 +69,7 @@ pub fn summary(b: &Batch) -> String {
             ""
         }
     );
+    s.push_str(&level_changes(b));
     for st in [Status::NotConverged, Status::Uncertain, Status::Unchecked] {
         for x in b.with_status(st) {
             let _ = writeln!(

@@ -11,6 +11,7 @@
 
 pub mod force_report;
 mod names;
+pub mod number;
 pub mod report_file;
 mod rows;
 pub mod xy;

@@ -275,7 +275,7 @@ impl<F: FnMut(&[u8])> ChunkLines<'_, F> {
             self.start = next;
             self.ln = ln;
             let bytes = &self.buf[from..end];
-            if bytes.contains(&0) {
+            if memchr::memchr(0, bytes).is_some() {
                 return Err(Error::new(self.path, None, ErrorKind::Binary));
             }
             let text = std::str::from_utf8(bytes)
@@ -290,7 +290,9 @@ impl<F: FnMut(&[u8])> ChunkLines<'_, F> {
                 // Re-borrow from the buffer for the caller.
                 let off = line.as_ptr() as usize - self.buf.as_ptr() as usize;
                 let len = line.len();
-                let s = std::str::from_utf8(&self.buf[off..off + len]).unwrap_or("");
+                // SAFETY: `off..off + len` is `line`, a trimmed `str` of these very bytes,
+                // checked as UTF-8 just above: it starts and ends on character boundaries.
+                let s = unsafe { std::str::from_utf8_unchecked(&self.buf[off..off + len]) };
                 return Ok(Some((ln, s)));
             }
         }

@@ -6,6 +6,7 @@
 //! unparsable last line is a truncation (a file still being written); the same line followed
 //! by more data is an error.
 
+use super::number::fast_f64;
 use crate::error::{parse_f64, Error, ErrorKind, Result};
 use std::path::Path;
 
@@ -97,7 +98,9 @@ impl<'a> RowParser<'a> {
                 first = f;
             }
             // The fields are trimmed already: the common case parses without the checks.
-            let quick = f.parse::<f64>().ok().filter(|v| v.is_finite());
+            let quick = fast_f64(f)
+                .or_else(|| f.parse::<f64>().ok())
+                .filter(|v| v.is_finite());
             match quick.map_or_else(|| parse_f64(f, self.path, ln), Ok) {
                 Ok(v) => self.row.push(v),
                 Err(e) => {

@@ -146,6 +146,7 @@ fn sample_of(
         rel_uncertainty: 0.0,
         status,
         notes: vec![format!("point of {} (batch {batch})", path.display())],
+        segment: Default::default(),
         origin: p.origin.cloned(),
     }
 }

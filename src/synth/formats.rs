@@ -35,7 +35,27 @@ pub(super) fn write_run(
         _ => [0.0; 3],
     };
     let target = cfd_components(frame, tau, centre);
-    let h = history(rng, target, n, quirks.history, opts.iteration_noise_rel);
+    // A force report's prints (the last 200 iterations) come after its step.
+    let prints_from = match quirks.format {
+        Format::ForceReport | Format::Transcript => n.saturating_sub(250),
+        _ => n,
+    };
+    let step = quirks
+        .step
+        .map(|s| {
+            ((s.at_fraction * n as f64) as usize)
+                .min(prints_from)
+                .max(1)
+        })
+        .zip(quirks.step);
+    let h = history(
+        rng,
+        target,
+        n,
+        quirks.history,
+        step,
+        opts.iteration_noise_rel,
+    );
     let mut files = match quirks.format {
         Format::Full | Format::Seven => report_files(&name.stem, quirks, &h, order, file),
         Format::Xy => vec![(file, xy_file(&h))],

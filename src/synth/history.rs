@@ -36,6 +36,23 @@ impl History {
     }
 }
 
+/// A level change in a history (a scheme switch, a restart from another solution): before
+/// it the history sits at another level; from it on, at the run's own, after an optional
+/// transient.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct LevelStep {
+    /// Where the new level starts, as a fraction of the run's iterations.
+    pub at_fraction: f64,
+    /// The change of level, relative to each component's value (plus 1 % of the run's
+    /// force or moment scale, for components near 0).
+    pub size: f64,
+    /// Per component, the factor (of either sign) on `size`.
+    pub factor: [f64; 6],
+    /// Time constant (iterations) of a transient after the step, of 30 % of the step's
+    /// size toward the old level; 0 for none.
+    pub settle: f64,
+}
+
 /// The six CFD-frame components (forces, then moments about `centre_cfd`, a point given in
 /// CFD coordinates) whose history settles to the body-frame `tau` about CO.
 pub(super) fn cfd_components(frame: &FrameMap, tau: [f64; 6], centre_cfd: Vec3) -> [f64; 6] {
@@ -48,12 +65,14 @@ pub(super) fn cfd_components(frame: &FrameMap, tau: [f64; 6], centre_cfd: Vec3) 
     [f[0], f[1], f[2], m[0], m[1], m[2]]
 }
 
-/// A convergence history of `n` iterations that settles to `target`.
+/// A convergence history of `n` iterations that settles to `target`, with a level change
+/// at iteration `step.0` when there is one.
 pub(super) fn history(
     rng: &mut Rng,
     target: [f64; 6],
     n: usize,
     kind: History,
+    step: Option<(usize, LevelStep)>,
     noise: f64,
 ) -> Vec<[f64; 6]> {
     let f_scale = target[..3].iter().map(|v| v.abs()).fold(1e-9, f64::max);
@@ -90,6 +109,14 @@ pub(super) fn history(
                         y += amplitude
                             * (target[c].abs() + 0.01 * scale)
                             * (std::f64::consts::TAU * kf / period + phase + 0.7 * c as f64).sin()
+                    }
+                }
+                if let Some((at, s)) = step {
+                    let delta = s.size * s.factor[c] * (target[c].abs() + 0.01 * scale);
+                    if k < at {
+                        y += delta;
+                    } else if s.settle > 0.0 {
+                        y += 0.3 * delta * (-((k - at) as f64) / s.settle).exp();
                     }
                 }
                 y

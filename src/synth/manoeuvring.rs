@@ -360,6 +360,7 @@ impl Layout {
             step_zero: false,
             crlf: false,
             single_print: false,
+            step: None,
         }
     }
 }

@@ -75,6 +75,10 @@ pub struct TruthRun {
     pub history: Option<String>,
     /// File format written.
     pub format: String,
+    /// A level change in the history, for realistic batches: where (fraction of the run's
+    /// iterations) and how large (relative to each component's value).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub step: Option<[f64; 2]>,
     /// Rotation rates `[p q r]` of a rotating-frame run, rad/s (absent: 0).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rates: Option<Vec3>,
@@ -159,6 +163,7 @@ fn run_quirks(key: &RunKey, idx: usize, plan: Option<&RealismPlan>) -> (Quirks, 
         return (q, q.outlier.map(|o| o.note.to_string()));
     };
     q.history = p.history[idx];
+    q.step = p.step[idx];
     q.outlier = None;
     if p.single_print[idx] {
         q.format = quirks::Format::ForceReport;
@@ -247,6 +252,7 @@ pub fn write_batch(dir: &Path, opts: &SynthOptions) -> Result<Truth> {
             converged: !matches!(q.history, History::Oscillates | History::Drifts),
             history: plan.as_ref().map(|_| q.history.name().to_string()),
             format: q.format.truth_name().into(),
+            step: q.step.map(|s| [s.at_fraction, s.size]),
             rates: None,
             motion: None,
         });
@@ -355,6 +361,7 @@ fn write_combined(
             converged: !matches!(q.history, History::Oscillates | History::Drifts),
             history: opts.realism.as_ref().map(|_| q.history.name().to_string()),
             format: q.format.truth_name().into(),
+            step: None,
             rates: Some([nu[3], nu[4], nu[5]]),
             motion: Some(m.describe()),
         });

@@ -67,12 +67,18 @@ pub struct Realism {
     pub zero_outlier_size: f64,
     /// Outliers on non-zero terms: the value scaled by 1 +- 15..30 %.
     pub other_outliers: usize,
+    /// Fraction of the runs whose history changes level once (a scheme switch or a restart
+    /// from another solution) at 30 to 85 % of the run (a force report's before its prints),
+    /// by 1 to 50 % of each component's value, then stays at the run's level (half of them
+    /// after a transient of 30 % of the step decaying in 5 to 20 iterations).
+    #[serde(default)]
+    pub step_fraction: f64,
 }
 
 impl Realism {
     /// A realistic campaign: a third of the runs unsettled at 1 %, 2 drifting runs, 9
     /// outliers of which 5 on true-zero terms (0.1 N / 0.05 N m, about 25 times the noise
-    /// floor, plus 0.3 % of the run's scale). Persistent oscillations are off (`persistent`
+    /// floor, plus 0.3 % of the run's scale), one run in ten with a level change. Persistent oscillations are off (`persistent`
     /// 0; 2 % when set): the batch-means uncertainty of a window holding only a few slow
     /// periods is too small for them (see ARCHITECTURE.md, known limits).
     pub fn campaign() -> Self {
@@ -86,6 +92,7 @@ impl Realism {
             zero_term_outliers: 5,
             zero_outlier_size: 0.1,
             other_outliers: 4,
+            step_fraction: 0.1,
         }
     }
 }

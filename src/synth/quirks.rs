@@ -5,7 +5,7 @@
 //! Each quirk is a rule that matches runs by rudder angle, inflow axis, direction and
 //! speed; for the format, the first matching rule wins.
 
-use super::history::History;
+use super::history::{History, LevelStep};
 use super::realism::OutlierKind;
 use crate::batch::frame::{CfdAxis, CfdVec, FrameMap};
 use hydrosim::frame::{Direction, Vec3};
@@ -297,6 +297,8 @@ pub(super) struct Quirks {
     pub step_zero: bool,
     pub crlf: bool,
     pub single_print: bool,
+    /// A level change in the history (realistic campaigns).
+    pub step: Option<LevelStep>,
 }
 
 /// The example's quirks of one run.
@@ -310,6 +312,7 @@ pub(super) fn example(k: &RunKey) -> Quirks {
         step_zero: false,
         crlf: false,
         single_print: false,
+        step: None,
     };
     let mut format = None;
     for (_, quirk) in EXAMPLE.iter().filter(|(r, _)| r.matches(k)) {

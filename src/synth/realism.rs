@@ -2,7 +2,7 @@
 //! true-zero terms and scaled values) and the column order of report files, drawn from a
 //! second random stream so that the measurement noise stays that of the same seed.
 
-use super::history::History;
+use super::history::{History, LevelStep};
 use super::options::{Realism, Rng, SynthOptions};
 
 /// Where a realistic batch puts its quirks: per run (in manifest order) the history, an
@@ -13,6 +13,8 @@ pub(super) struct RealismPlan {
     pub column_order: Vec<[usize; 6]>,
     /// Whether the run is written as a single-print force report.
     pub single_print: Vec<bool>,
+    /// The run's level change, if it has one.
+    pub step: Vec<Option<LevelStep>>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -76,11 +78,38 @@ pub(super) fn plan_realism(
     let single_print = (0..n)
         .map(|i| r.single_print_every > 0 && i % r.single_print_every == r.single_print_every - 1)
         .collect();
+    // Drawn last, so that every other quirk of a seed is what it was without steps.
+    let mut step = vec![None; n];
+    let mut all: Vec<usize> = (0..n).collect();
+    for i in choose(
+        &mut rng,
+        &mut all,
+        (r.step_fraction * n as f64).round() as usize,
+    ) {
+        let size = 0.01 + 0.49 * rng.uniform();
+        let at_fraction = 0.30 + 0.55 * rng.uniform();
+        let factor = std::array::from_fn(|_| {
+            let sign = if rng.uniform() < 0.5 { -1.0 } else { 1.0 };
+            sign * (0.5 + 0.5 * rng.uniform())
+        });
+        let settle = if rng.uniform() < 0.5 {
+            5.0 + 15.0 * rng.uniform()
+        } else {
+            0.0
+        };
+        step[i] = Some(LevelStep {
+            at_fraction,
+            size,
+            factor,
+            settle,
+        });
+    }
     RealismPlan {
         history,
         outlier,
         column_order,
         single_print,
+        step,
     }
 }
 

@@ -21,6 +21,7 @@
 //! uncertainty of the value is the three uncertainty parts in quadrature.
 
 mod oscillation;
+pub mod steps;
 mod transient;
 mod uncertainty;
 
@@ -149,31 +150,38 @@ fn settled_start(x: &[f64], y: &[f64], mut start: usize, min_samples: usize) -> 
     start
 }
 
-/// Statistics of the window of `y` (indexed by `x`, sorted ascending) chosen by `rule`.
-/// Returns `None` for an empty history.
+/// Statistics of the window of `y` (indexed by `x`, sorted ascending) chosen by `rule`,
+/// within the history's last steady segment, which starts at sample `segment` (0 for a
+/// history without level changes, [`steps::level_changes`]): nothing before it is looked
+/// at. Returns `None` for an empty history or segment.
 pub fn window_stats_by(
     x: &[f64],
     y: &[f64],
     rule: WindowRule,
     fraction: f64,
     min_samples: usize,
+    segment: usize,
 ) -> Option<WindowStats> {
     let n_all = y.len().min(x.len());
-    if n_all == 0 {
+    if segment >= n_all {
         return None;
     }
+    let len = n_all - segment;
     let start = match rule {
         WindowRule::FixedWindow => {
-            let want = ((fraction * n_all as f64).ceil() as usize).max(min_samples);
-            n_all - want.min(n_all)
+            let want = ((fraction * len as f64).ceil() as usize).max(min_samples);
+            n_all - want.min(len)
         }
-        WindowRule::Mser => settled_start(x, y, mser5_start(&y[..n_all], min_samples), min_samples),
+        WindowRule::Mser => {
+            let first = segment + mser5_start(&y[segment..n_all], min_samples);
+            settled_start(x, y, first, min_samples)
+        }
     };
     let mut s = stats_of(&x[start..n_all], &y[start..n_all], start);
     if rule == WindowRule::Mser {
         // A drift makes MSER pick the shortest window, across which it hardly changes: the
-        // trend is judged over at least the history's second half.
-        let span = start.min(n_all / 2);
+        // trend is judged over at least the segment's second half.
+        let span = start.min(segment + len / 2);
         let (drift, t) = trend(&x[span..n_all], &y[span..n_all]);
         s.span_start = span;
         s.drift = drift;
@@ -209,7 +217,7 @@ pub fn window_stats(
     fraction: f64,
     min_samples: usize,
 ) -> Option<WindowStats> {
-    window_stats_by(x, y, WindowRule::FixedWindow, fraction, min_samples)
+    window_stats_by(x, y, WindowRule::FixedWindow, fraction, min_samples, 0)
 }
 
 /// The statistics of one window `(xs, ys)` that starts at sample `start` of its history.
@@ -347,7 +355,7 @@ mod tests {
         let y: Vec<f64> = (0..n)
             .map(|k| 10.0 + 5.0 * (-(k as f64) / 50.0).exp() + 0.01 * e[k])
             .collect();
-        let s = window_stats_by(&x, &y, WindowRule::Mser, 0.1, 50).unwrap();
+        let s = window_stats_by(&x, &y, WindowRule::Mser, 0.1, 50, 0).unwrap();
         // The transient is below the noise (0.01) after about 50 ln(500) = 311 samples.
         assert!(s.start > 150 && s.start < 700, "{}", s.start);
         assert!((s.mean - 10.0).abs() < 3.0 * s.uncertainty, "{s:?}");
@@ -363,7 +371,7 @@ mod tests {
         let y: Vec<f64> = (0..n)
             .map(|k| -65.0 - 45.0 * (-(k as f64) / 60.0).exp() + 3e-4 * e[k])
             .collect();
-        let s = window_stats_by(&x, &y, WindowRule::Mser, 0.1, 50).unwrap();
+        let s = window_stats_by(&x, &y, WindowRule::Mser, 0.1, 50, 0).unwrap();
         let err = (s.mean + 65.0).abs();
         assert!(err > 3.0 * s.se_mean, "the bias is above the noise: {s:?}");
         assert!(err < 3.0 * s.uncertainty, "{err} vs {s:?}");
@@ -376,7 +384,7 @@ mod tests {
         let n = 800;
         let x: Vec<f64> = (1..=n).map(|k| k as f64).collect();
         let y: Vec<f64> = x.iter().map(|k| 3.0 + 0.04 * (k / 5.0).sin()).collect();
-        let s = window_stats_by(&x, &y, WindowRule::Mser, 0.1, 50).unwrap();
+        let s = window_stats_by(&x, &y, WindowRule::Mser, 0.1, 50, 0).unwrap();
         assert!((s.mean - 3.0).abs() < 3.0 * s.uncertainty, "{s:?}");
         assert!(s.uncertainty < 0.005 * 3.0, "{s:?}");
         assert!(s.trend_t.abs() < 3.0, "{s:?}");

@@ -214,9 +214,47 @@ fn centred_sums(e: &[f64], em: f64, dy: &[f64]) -> (f64, f64) {
     )
 }
 
+/// The most samples the decay is fitted through: a longer window is fitted through the
+/// means of blocks of consecutive samples (at most this many blocks), which keeps the F
+/// test's ratio for white noise (both sums of squares fall by the block length) and costs
+/// 40 passes over a few thousand numbers instead of over 10^6.
+pub const DECAY_MAX_SAMPLES: usize = 16_384;
+
 /// The best exponential decay through the window, when it is significant (see
-/// [`residual_transient`]).
+/// [`residual_transient`]); through block means where the window is longer than
+/// [`DECAY_MAX_SAMPLES`], its amplitude given at the window's first sample.
 pub fn decay_fit(xs: &[f64], ys: &[f64], mean: f64) -> Option<Decay> {
+    let n = ys.len().min(xs.len());
+    if n <= DECAY_MAX_SAMPLES {
+        return decay_fit_samples(&xs[..n], &ys[..n], mean);
+    }
+    let b = n.div_ceil(DECAY_MAX_SAMPLES);
+    // Blocks aligned to the end; the first, shorter block holds the remainder.
+    let first = n - (n / b) * b;
+    let mut bx = Vec::with_capacity(n / b + 1);
+    let mut by = Vec::with_capacity(n / b + 1);
+    let avg = |s: &[f64]| s.iter().sum::<f64>() / s.len() as f64;
+    if first > 0 {
+        bx.push(avg(&xs[..first]));
+        by.push(avg(&ys[..first]));
+    }
+    for (cx, cy) in xs[first..n]
+        .chunks_exact(b)
+        .zip(ys[first..n].chunks_exact(b))
+    {
+        bx.push(avg(cx));
+        by.push(avg(cy));
+    }
+    let m = avg(&by);
+    let d = decay_fit_samples(&bx, &by, m)?;
+    Some(Decay {
+        amplitude: d.amplitude * ((bx[0] - xs[0]) / d.tau).exp(),
+        ..d
+    })
+}
+
+/// [`decay_fit`] through every sample.
+fn decay_fit_samples(xs: &[f64], ys: &[f64], mean: f64) -> Option<Decay> {
     let n = ys.len();
     if n < 10 {
         return None;
