@@ -10,7 +10,7 @@
 //!   `%.9g` (about 90 MB each), one of them with a level change at 60 % of its run.
 
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 const ROWS: usize = 1_000_000;
@@ -104,6 +104,12 @@ fn write_realistic(path: &Path, seed: u64, step: bool) -> u64 {
     std::fs::metadata(path).unwrap().len()
 }
 
+/// Write the files just made to disk before timing, so that their write-back does not
+/// compete with the command measured.
+fn settle() {
+    let _ = std::process::Command::new("sync").status();
+}
+
 /// Seconds and peak resident MB of one `hydrofit` command.
 fn measure(args: &[&dyn AsRef<std::ffi::OsStr>]) -> (f64, f64) {
     let t = Instant::now();
@@ -133,26 +139,12 @@ fn main() {
         println!("ingest bench skipped: /usr/bin/time is not installed");
         return;
     }
-    let dir = std::env::temp_dir().join("hydrofit-bench-ingest");
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(dir.join("runs")).unwrap();
-    let mut cases = String::from("file,rudder_deg,axis,direction,speed_mps\n");
-    let mut bytes = 0;
-    for k in 0..RUNS {
-        let name = format!("runs/r0_xpos_{k}.out");
-        bytes += write_run(&dir.join(&name), k as u64 + 1);
-        cases.push_str(&format!("{name},0,x,+,{}\n", 0.3 * (k + 1) as f64));
-    }
-    std::fs::write(dir.join("cases.csv"), cases).unwrap();
-    std::fs::write(dir.join("batch.toml"), "[grid]\nallow_partial = true\n").unwrap();
-    let mb = bytes as f64 / 1e6;
+    let (dir, mb) = batch("hydrofit-bench-ingest", RUNS, |p, k| {
+        write_run(p, k as u64 + 1)
+    });
     let out = dir.join("samples.csv");
     let cache = dir.join("cache");
-    let fresh = median(
-        (0..3)
-            .map(|_| measure(&[&"--no-cache", &"ingest", &dir, &"-o", &out]))
-            .collect(),
-    );
+    let fresh = fresh(&dir, &out);
     println!(
         "ingest of {RUNS} report files, {mb:.0} MB, no cache: {:.2} s, {:.0} MB/s, peak {:.0} MB",
         fresh.0,
@@ -176,27 +168,41 @@ fn main() {
     realistic();
 }
 
-/// The realistic batch: six runs of a converged value with noise, one with a step.
-fn realistic() {
-    let dir = std::env::temp_dir().join("hydrofit-bench-ingest-realistic");
+/// A batch folder `name` under the temporary folder of `runs` report files written by
+/// `write(path, k)` (which returns the file's bytes), flushed to disk; its size in MB.
+fn batch(name: &str, runs: usize, write: impl Fn(&Path, usize) -> u64) -> (PathBuf, f64) {
+    let dir = std::env::temp_dir().join(name);
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(dir.join("runs")).unwrap();
     let mut cases = String::from("file,rudder_deg,axis,direction,speed_mps\n");
     let mut bytes = 0;
-    for k in 0..6 {
+    for k in 0..runs {
         let name = format!("runs/r0_xpos_{k}.out");
-        bytes += write_realistic(&dir.join(&name), k as u64 + 11, k == 2);
+        bytes += write(&dir.join(&name), k);
         cases.push_str(&format!("{name},0,x,+,{}\n", 0.3 * (k + 1) as f64));
     }
     std::fs::write(dir.join("cases.csv"), cases).unwrap();
     std::fs::write(dir.join("batch.toml"), "[grid]\nallow_partial = true\n").unwrap();
-    let mb = bytes as f64 / 1e6;
-    let out = dir.join("samples.csv");
-    let fresh = median(
+    settle();
+    (dir, bytes as f64 / 1e6)
+}
+
+/// The median seconds and peak MB of three `--no-cache ingest` runs of `dir`.
+fn fresh(dir: &Path, out: &Path) -> (f64, f64) {
+    median(
         (0..3)
             .map(|_| measure(&[&"--no-cache", &"ingest", &dir, &"-o", &out]))
             .collect(),
-    );
+    )
+}
+
+/// The realistic batch: six runs of a converged value with noise, one with a step.
+fn realistic() {
+    let (dir, mb) = batch("hydrofit-bench-ingest-realistic", 6, |p, k| {
+        write_realistic(p, k as u64 + 11, k == 2)
+    });
+    let out = dir.join("samples.csv");
+    let fresh = fresh(&dir, &out);
     println!(
         "ingest of 6 realistic report files (%.9g, one with a step), {mb:.0} MB, no cache: {:.2} s, {:.0} MB/s, peak {:.0} MB",
         fresh.0,

@@ -123,9 +123,27 @@ pub fn parse_f64(field: &str, path: &Path, line: usize) -> Result<f64> {
     }
 }
 
+/// Open an input file for reading: a regular file only, never waiting on a FIFO (a folder,
+/// a FIFO, a device or a dangling symbolic link is refused naming what it is;
+/// `hydrosim::input`).
+pub fn open_input(path: &Path) -> Result<std::fs::File> {
+    hydrosim::input::open(path).map_err(|e| Error::io(path, e))
+}
+
+/// Refuse an input path that is not a regular file, naming what it is (see
+/// [`open_input`]).
+pub fn check_regular(path: &Path) -> Result<()> {
+    hydrosim::input::check_regular(path).map_err(|e| Error::io(path, e))
+}
+
+/// The bytes of an input file (see [`open_input`]).
+pub fn read_bytes(path: &Path) -> Result<Vec<u8>> {
+    hydrosim::input::read(path).map_err(|e| Error::io(path, e))
+}
+
 /// Read a file as text: refuses binary content, strips a UTF-8 BOM.
 pub fn read_text(path: &Path) -> Result<String> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let bytes = read_bytes(path)?;
     crate::session::note_input(path);
     text_from_bytes(&bytes, path)
 }

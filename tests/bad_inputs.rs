@@ -6,8 +6,10 @@
 //! was (hashed before and after: nothing created, nothing changed).
 //!
 //! Each case carries the class of the bad-input review it belongs to: 1 outputs that would
-//! destroy inputs, 3 absurd values, 4 unbounded work, 5 readers that would guess, 6 meshes,
-//! 8 unclear errors. Classes 2 (names as paths), 7 (partial output) and 9 (signs and edges
+//! destroy inputs, 3 absurd values, 4 unbounded work (and inputs that would block: FIFOs),
+//! 5 readers that would guess (and settings that would be ignored: a `batch.toml` or a
+//! cache folder that is something else), 6 meshes, 8 unclear errors. Each command is
+//! killed after 30 s, so an input that blocks fails its case instead of hanging the suite. Classes 2 (names as paths), 7 (partial output) and 9 (signs and edges
 //! in the simulator) have their own tests (`outputs.rs`, `manoeuvring.rs`).
 
 use crate::outputs::snapshot;
@@ -31,6 +33,12 @@ enum Edit {
     Cut(&'static str, usize),
     /// Keep only the first `.1` bytes of a file.
     Keep(&'static str, usize),
+    /// Put a FIFO (named pipe, no writer) at this path, in place of any file there.
+    Fifo(&'static str),
+    /// Put an empty folder at this path, in place of any file there.
+    Folder(&'static str),
+    /// Put a symbolic link to nothing at this path, in place of any file there.
+    Dangling(&'static str),
 }
 use Edit::*;
 
@@ -184,6 +192,30 @@ const CASES: &[Case] = &[
     case(4, "max_step tiny dp45", &[Sub("s.toml", "integrator = \"rk4\"", "integrator = \"dp45\"\nmax_step_s = 1e-9")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "max_step_s"]),
     case(3, "robot rudder limit 1e300", &[Append("s.toml", "\n[robot]\nrudder_limit_deg = 1e300\n")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "rudder_limit_deg"]),
     case(3, "ballast capacity negative", &[Append("s.toml", "\n[robot]\nballast_capacity_l = -1\n")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "ballast"]),
+    // An input that is not a regular file: refused by what it is, at once, never read or
+    // waited on (a FIFO with no writer would block its reader forever).
+    case(4, "cases.csv a FIFO", &[Fifo("b/cases.csv")], &["ingest", "b", "-o", "s.csv"], &["cases.csv", "a FIFO, expected a regular file"]),
+    case(4, "batch.toml a FIFO", &[Fifo("b/batch.toml")], &["ingest", "b", "-o", "s.csv"], &["batch.toml", "a FIFO, expected a regular file"]),
+    case(4, "run file a FIFO", &[Fifo("b/runs/r0_xpos_0.3-rfile.out")], &["ingest", "b", "-o", "s.csv"], &["r0_xpos_0.3-rfile.out"]),
+    case(4, "scenario a FIFO", &[Fifo("s.toml")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "a FIFO, expected a regular file"]),
+    case(4, "scenario's coefficient file a FIFO", &[Fifo("example.json")], &["simulate", "s.toml", "-o", "t.csv"], &["example.json", "a FIFO, expected a regular file"]),
+    case(4, "hull a FIFO", &[Fifo("h.toml")], &["buoyancy", "--hull", "h.toml", "-o", "t.json"], &["h.toml", "a FIFO, expected a regular file"]),
+    case(4, "mesh a FIFO", &[Fifo("m.stl")], &["mesh-check", "m.stl"], &["m.stl", "a FIFO, expected a regular file"]),
+    case(4, "CAD table a FIFO", &[Fifo("c.csv")], &["crosscheck", "--cad", "c.csv", "-o", "x.csv"], &["c.csv", "a FIFO, expected a regular file"]),
+    case(4, "diff of a FIFO", &[Fifo("f.json")], &["diff", "example.json", "f.json"], &["f.json", "a FIFO, expected a regular file"]),
+    case(4, "export of a FIFO", &[Fifo("f.json")], &["export", "--to", "gz", "f.json", "-o", "g.sdf"], &["f.json", "a FIFO, expected a regular file"]),
+    case(4, "validate a FIFO", &[Fifo("f.json")], &["validate", "--coefficients", "f.json", "-o", "v"], &["f.json", "a FIFO, expected a regular file"]),
+    case(4, "refit onto a FIFO", &[Fifo("f.json")], &["refit", "b", "--previous", "f.json", "-o", "r.json"], &["f.json", "a FIFO, expected a regular file"]),
+    case(4, "offsets table a FIFO", &[Put("o.toml", "name = \"o\"\n[[piece]]\nkind = \"offsets\"\nfile = \"o.csv\"\n"), Fifo("o.csv")], &["buoyancy", "--hull", "o.toml", "-o", "t.json"], &["o.csv", "a FIFO, expected a regular file"]),
+    case(5, "cases.csv a folder", &[Folder("b/cases.csv")], &["ingest", "b", "-o", "s.csv"], &["cases.csv", "a folder, expected a regular file"]),
+    case(5, "batch.toml a folder", &[Folder("b/batch.toml")], &["ingest", "b", "-o", "s.csv"], &["batch.toml", "a folder, expected a regular file"]),
+    case(5, "batch.toml a dangling link", &[Dangling("b/batch.toml")], &["ingest", "b", "-o", "s.csv"], &["batch.toml", "a symbolic link to nothing"]),
+    case(5, "scenario a dangling link", &[Dangling("s.toml")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "a symbolic link to nothing"]),
+    case(5, "hull a folder", &[Folder("h.toml")], &["buoyancy", "--hull", "h.toml", "-o", "t.json"], &["h.toml", "a folder, expected a regular file"]),
+    case(5, "cache folder a file", &[], &["--cache-dir", "example.json", "ingest", "b", "-o", "s.csv"], &["example.json", "--cache-dir", "expected a folder"]),
+    case(5, "cache folder /dev/null", &[], &["--cache-dir", "/dev/null", "ingest", "b", "-o", "s.csv"], &["/dev/null", "--cache-dir"]),
+    case(5, "cache folder a FIFO", &[Fifo("cf")], &["--cache-dir", "cf", "ingest", "b", "-o", "s.csv"], &["cf", "--cache-dir"]),
+    case(5, "cache folder a dangling link", &[Dangling("cf")], &["--cache-dir", "cf", "ingest", "b", "-o", "s.csv"], &["cf", "symbolic link to nothing"]),
 ];
 
 /// The folder every case starts from: the one of `outputs.rs` (the example's rudder 0 surge
@@ -235,7 +267,54 @@ fn apply(dir: &Path, e: &Edit) {
             let b = std::fs::read(path(p)).unwrap();
             std::fs::write(path(p), &b[..n]).unwrap();
         }
+        Fifo(p) => {
+            let _ = std::fs::remove_file(path(p));
+            let ok = std::process::Command::new("mkfifo")
+                .arg(path(p))
+                .status()
+                .unwrap();
+            assert!(ok.success(), "mkfifo {p}");
+        }
+        Folder(p) => {
+            let _ = std::fs::remove_file(path(p));
+            std::fs::create_dir_all(path(p)).unwrap();
+        }
+        Dangling(p) => {
+            let _ = std::fs::remove_file(path(p));
+            std::os::unix::fs::symlink(dir.join("nothing-here"), path(p)).unwrap();
+        }
     }
+}
+
+/// Run `hydrofit args` in `dir`, killed after 30 s (an input that blocks, a FIFO read with
+/// no writer, must not hang the suite): exit code (`None` when killed) and stderr.
+fn run_bounded(dir: &Path, args: &[&str]) -> (Option<i32>, String) {
+    use std::io::Read;
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_hydrofit"))
+        .current_dir(dir)
+        .args(args)
+        .stdin(std::process::Stdio::null())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    let code = loop {
+        if let Some(st) = child.try_wait().unwrap() {
+            break st.code();
+        }
+        if start.elapsed() > std::time::Duration::from_secs(30) {
+            let _ = child.kill();
+            let _ = child.wait();
+            break None;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    };
+    let mut err = String::new();
+    if let Some(mut e) = child.stderr.take() {
+        let _ = e.read_to_string(&mut err);
+    }
+    (code, err)
 }
 
 /// Whether `err` names a line: `file:N:` or `line N`.
@@ -263,24 +342,19 @@ fn every_bad_input_exits_2_names_the_place_and_leaves_the_folder_as_it_was() {
             apply(dir.path(), e);
         }
         let before = snapshot(dir.path());
-        let o = std::process::Command::new(env!("CARGO_BIN_EXE_hydrofit"))
-            .current_dir(dir.path())
-            .args(c.args)
-            .output()
-            .unwrap();
-        let err = String::from_utf8_lossy(&o.stderr);
+        let (code, err) = run_bounded(dir.path(), c.args);
         let named = c.expected.iter().all(|x| match *x {
             "line" => names_a_line(&err),
             x => err.contains(x),
         });
         let same = before == snapshot(dir.path());
-        if o.status.code() != Some(2) || !named || !same {
+        if code != Some(2) || !named || !same {
             failures.push(format!(
-                "class {} '{}' ({:?}): exit {:?}, folder {}, error: {}",
+                "class {} '{}' ({:?}): exit {:?} (None: killed after 30 s), folder {}, error: {}",
                 c.class,
                 c.label,
                 c.args,
-                o.status.code(),
+                code,
                 if same { "unchanged" } else { "CHANGED" },
                 err.trim()
             ));

@@ -145,7 +145,7 @@ fn read_offsets_csv(path: &std::path::Path) -> Result<(Vec<f64>, Vec<f64>), Hull
         line,
         message,
     };
-    let text = std::fs::read_to_string(path).map_err(|e| at(None, e.to_string()))?;
+    let text = crate::input::read_to_string(path).map_err(|e| at(None, e.to_string()))?;
     let (mut x, mut r) = (Vec::new(), Vec::new());
     for (i, line) in text.lines().enumerate() {
         let line = line.trim();
@@ -303,7 +303,7 @@ impl Hull {
     /// file name it and the line; errors in the hull file itself are the TOML parser's (with
     /// its line) or the validation's.
     pub fn read(path: &std::path::Path) -> Result<Self, HullError> {
-        let text = std::fs::read_to_string(path).map_err(|e| HullError::new(e.to_string()))?;
+        let text = crate::input::read_to_string(path).map_err(|e| HullError::new(e.to_string()))?;
         let mut h: Hull = toml::from_str(&text).map_err(|e| toml_error(&text, e))?;
         h.read_offsets_files(path.parent().unwrap_or(std::path::Path::new(".")))?;
         h.validate().map_err(|e| locate(&text, e))?;

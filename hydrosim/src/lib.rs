@@ -19,7 +19,8 @@
 //! angle), [`hull`] (axisymmetric hull profiles; offsets by [`pchip`]), [`hydrostatics`] (displaced volume and
 //! centre of buoyancy by quadrature, equilibrium), [`table`] (the buoyancy lookup table),
 //! [`dynamics`] (M_RB, C_RB, C_A, kinematics), [`robot`] (parameters and actuators),
-//! [`integrate`] (RK4, Dormand-Prince 5(4)), [`state`] (the simulator's state), [`scenario`]
+//! [`integrate`] (RK4, Dormand-Prince 5(4)), [`input`] (input files opened as regular files,
+//! never waiting on a FIFO), [`state`] (the simulator's state), [`scenario`]
 //! (scenario files; [`event`] their timed events), [`lift`] (body lift and the rudder at its effective angle),
 //! [`autopilot`] (control laws, their designs and a model's resolved autopilots),
 //! [`manoeuvres`] (the ITTC manoeuvres built from a scenario and measured) and [`sim`]
@@ -38,6 +39,7 @@ pub mod event;
 pub mod frame;
 pub mod hull;
 pub mod hydrostatics;
+pub mod input;
 pub mod integrate;
 pub mod keyline;
 pub mod lift;

@@ -53,6 +53,30 @@ pub fn set_dir(dir: Option<PathBuf>) {
     }
 }
 
+/// Refuse a cache folder path that exists and is not a folder (after following links),
+/// naming what it is: the cache would otherwise be silently off.
+pub fn check_dir(dir: &Path) -> Result<()> {
+    match std::fs::metadata(dir) {
+        Ok(m) if m.is_dir() => Ok(()),
+        Ok(_) => Err(Error::invalid(
+            dir,
+            None,
+            "--cache-dir: expected a folder (or a path that does not exist yet), found a file or a special file; give a folder or --no-cache",
+        )),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            if std::fs::symlink_metadata(dir).is_ok() {
+                return Err(Error::invalid(
+                    dir,
+                    None,
+                    "--cache-dir: a symbolic link to nothing, expected a folder",
+                ));
+            }
+            Ok(())
+        }
+        Err(e) => Err(Error::io(dir, e)),
+    }
+}
+
 /// The cache folder in use, if any.
 pub fn dir() -> Option<PathBuf> {
     DIR.read().ok().and_then(|d| d.clone())
@@ -164,7 +188,10 @@ pub fn sweep(dir: &Path) {
 
 /// Read the payload stored under `key` in `dir`; `None` when absent or not to be trusted.
 pub fn read_entry(dir: &Path, key: &str) -> Option<String> {
-    let text = std::fs::read_to_string(build_dir(dir).join(format!("{key}.json"))).ok()?;
+    let text = String::from_utf8(
+        crate::error::read_bytes(&build_dir(dir).join(format!("{key}.json"))).ok()?,
+    )
+    .ok()?;
     let e: Entry = serde_json::from_str(&text).ok()?;
     (e.schema == SCHEMA && e.key == key && sha256_hex(e.payload.as_bytes()) == e.sha256)
         .then_some(e.payload)
@@ -221,7 +248,7 @@ struct Extracted {
 fn sha256_of_file(p: &Path) -> Result<String> {
     use sha2::Digest;
     use std::io::Read;
-    let mut f = std::fs::File::open(p).map_err(|e| Error::io(p, e))?;
+    let mut f = crate::error::open_input(p)?;
     let mut h = sha2::Sha256::new();
     let mut buf = vec![0u8; 1 << 20];
     loop {

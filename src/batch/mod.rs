@@ -86,7 +86,13 @@ pub fn load_with(dir: &Path, allow_partial: bool) -> Result<Batch> {
 pub fn load_in(dir: &Path, allow_partial: bool, cache_dir: Option<&Path>) -> Result<Batch> {
     let toml_path = dir.join("batch.toml");
     let mut meta_inputs = Vec::new();
-    let mut config = if toml_path.is_file() {
+    // Absent means the defaults; anything else at that name (a folder, a FIFO, a dangling
+    // link) is refused rather than taken as absent, which would silently use the defaults.
+    let present = std::fs::symlink_metadata(&toml_path).is_ok();
+    if present {
+        crate::error::check_regular(&toml_path)?;
+    }
+    let mut config = if present {
         meta_inputs.push(hash_file(dir, &toml_path)?);
         BatchConfig::read(&toml_path)?
     } else {

@@ -4,7 +4,7 @@
 
 use super::convergence::WindowStats;
 use super::manifest::Case;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use hydrosim::coefficients::UncertaintyBasis;
 use hydrosim::frame::Vec3;
 use serde::{Deserialize, Serialize};
@@ -217,7 +217,7 @@ fn relative(dir: &Path, path: &Path) -> String {
 }
 
 pub(crate) fn hash_file(dir: &Path, path: &Path) -> Result<InputFile> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let bytes = crate::error::read_bytes(path)?;
     crate::io::note_input(path);
     Ok(InputFile {
         file: relative(dir, path),

@@ -135,6 +135,14 @@ pub fn run(cli: Cli) -> ExitCode {
     // it succeeds. `run` is a sequence of jobs, each atomic, whose later steps read what the
     // earlier ones wrote. Every command refuses to write over what it reads.
     crate::progress::set_quiet(cli.quiet);
+    if !cli.no_cache {
+        // A cache folder that is something else (a file, a FIFO, /dev/null) is refused, not
+        // taken as "no cache".
+        if let Err(e) = crate::batch::cache::check_dir(&cli.cache_dir) {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    }
     crate::batch::cache::set_dir((!cli.no_cache).then(|| cli.cache_dir.clone()));
     let defer = !matches!(cli.command, Command::Run(_));
     match crate::io::guarded(defer, || cli.command.run()) {

@@ -278,8 +278,13 @@ impl<F: FnMut(&[u8])> ChunkLines<'_, F> {
             if memchr::memchr(0, bytes).is_some() {
                 return Err(Error::new(self.path, None, ErrorKind::Binary));
             }
-            let text = std::str::from_utf8(bytes)
-                .map_err(|_| Error::new(self.path, None, ErrorKind::Binary))?;
+            let text = if bytes.is_ascii() {
+                // SAFETY: ASCII bytes are UTF-8.
+                unsafe { std::str::from_utf8_unchecked(bytes) }
+            } else {
+                std::str::from_utf8(bytes)
+                    .map_err(|_| Error::new(self.path, None, ErrorKind::Binary))?
+            };
             let text = if ln == 1 {
                 text.strip_prefix('\u{feff}').unwrap_or(text)
             } else {
@@ -327,7 +332,7 @@ impl<F: FnMut(&[u8])> ChunkLines<'_, F> {
 /// caller's hash): the text is never held whole, so a history's memory is its columns. The
 /// same file as [`parse`] gives.
 pub fn read_chunked(path: &Path, seen: impl FnMut(&[u8])) -> Result<ReportFile> {
-    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    let file = crate::error::open_input(path)?;
     let size = file.metadata().map_or(0, |m| m.len()) as usize;
     let mut lines = ChunkLines {
         file,
@@ -371,7 +376,7 @@ pub fn read_chunked(path: &Path, seen: impl FnMut(&[u8])) -> Result<ReportFile> 
 /// double quote), so that [`read_chunked`] can read it; `false` when it cannot be read.
 pub fn starts_as_report_file(path: &Path) -> bool {
     use std::io::Read;
-    let Ok(f) = std::fs::File::open(path) else {
+    let Ok(f) = crate::error::open_input(path) else {
         return false;
     };
     let mut head = Vec::new();

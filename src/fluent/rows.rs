@@ -6,7 +6,7 @@
 //! unparsable last line is a truncation (a file still being written); the same line followed
 //! by more data is an error.
 
-use super::number::fast_f64;
+use super::number::{field_f64, is_separator};
 use crate::error::{parse_f64, Error, ErrorKind, Result};
 use std::path::Path;
 
@@ -89,7 +89,17 @@ impl<'a> RowParser<'a> {
         self.row.clear();
         let mut first = "";
         let mut count = 0;
-        for f in line.split_ascii_whitespace() {
+        let bytes = line.as_bytes();
+        let mut i = 0;
+        while i < bytes.len() {
+            if is_separator(bytes[i]) {
+                i += 1;
+                continue;
+            }
+            // One pass over the field finds its end and, on the fast path, its number.
+            let (fast, end) = field_f64(bytes, i);
+            let f = &line[i..end];
+            i = end;
             count += 1;
             if count > nfield {
                 return Err(self.too_many(ln, line));
@@ -98,7 +108,7 @@ impl<'a> RowParser<'a> {
                 first = f;
             }
             // The fields are trimmed already: the common case parses without the checks.
-            let quick = fast_f64(f)
+            let quick = fast
                 .or_else(|| f.parse::<f64>().ok())
                 .filter(|v| v.is_finite());
             match quick.map_or_else(|| parse_f64(f, self.path, ln), Ok) {

@@ -42,7 +42,7 @@ pub fn read(path: &Path) -> Result<Vec<Tri>> {
 
 /// Read an STL file (see [`read`]) with each facet's place in the file.
 pub fn read_facets(path: &Path) -> Result<Facets> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let bytes = crate::error::read_bytes(path)?;
     crate::io::note_input(path);
     parse(&bytes, path)
 }

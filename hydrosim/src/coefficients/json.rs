@@ -87,7 +87,7 @@ impl CoefficientFile {
             line,
             msg,
         };
-        let text = std::fs::read_to_string(path).map_err(|e| err(None, e.to_string()))?;
+        let text = crate::input::read_to_string(path).map_err(|e| err(None, e.to_string()))?;
         Self::from_json_located(&text).map_err(|(line, msg)| err(line, msg))
     }
 

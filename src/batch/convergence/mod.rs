@@ -177,12 +177,17 @@ pub fn window_stats_by(
             settled_start(x, y, first, min_samples)
         }
     };
-    let mut s = stats_of(&x[start..n_all], &y[start..n_all], start);
+    let (mut s, raw_trend) = stats_of(&x[start..n_all], &y[start..n_all], start);
     if rule == WindowRule::Mser {
         // A drift makes MSER pick the shortest window, across which it hardly changes: the
-        // trend is judged over at least the segment's second half.
+        // trend is judged over at least the segment's second half (the window's own trend,
+        // already computed, where the span is the window and nothing was taken out of it).
         let span = start.min(segment + len / 2);
-        let (drift, t) = trend(&x[span..n_all], &y[span..n_all]);
+        let (drift, t) = if span == start && raw_trend {
+            (s.drift, s.trend_t)
+        } else {
+            trend(&x[span..n_all], &y[span..n_all])
+        };
         s.span_start = span;
         s.drift = drift;
         s.trend_t = t;
@@ -226,7 +231,8 @@ pub fn window_stats(
 /// the white-noise value) and it holds an oscillation ([`oscillation_fit`]), the mean, its
 /// standard error, the transient and the trend are those of the window without the
 /// oscillation; the spread and the half-range stay the window's own.
-fn stats_of(xs: &[f64], ys: &[f64], start: usize) -> WindowStats {
+/// Also whether the trend is that of the window as it is (no oscillation taken out).
+fn stats_of(xs: &[f64], ys: &[f64], start: usize) -> (WindowStats, bool) {
     let n = ys.len();
     let nf = n as f64;
     let raw_mean = ys.iter().sum::<f64>() / nf;
@@ -265,21 +271,25 @@ fn stats_of(xs: &[f64], ys: &[f64], start: usize) -> WindowStats {
     let transient = residual_transient(xs, ys_steady, mean).max(visible_trend);
     let precision = print_precision(ys);
     let uncertainty = (se_mean * se_mean + transient * transient + precision * precision).sqrt();
-    WindowStats {
-        mean,
-        std,
-        half_range: 0.5 * (hi - lo),
-        drift,
-        n,
-        start,
-        n_eff,
-        se_mean,
-        transient,
-        precision,
-        uncertainty,
-        trend_t,
-        span_start: start,
-    }
+    let raw = rest.is_none();
+    (
+        WindowStats {
+            mean,
+            std,
+            half_range: 0.5 * (hi - lo),
+            drift,
+            n,
+            start,
+            n_eff,
+            se_mean,
+            transient,
+            precision,
+            uncertainty,
+            trend_t,
+            span_start: start,
+        },
+        raw,
+    )
 }
 
 #[cfg(test)]
@@ -343,6 +353,23 @@ mod tests {
         let want = 20000.0 * (1.0 - phi) / (1.0 + phi);
         let got = effective_samples(&ar);
         assert!((got / want - 1.0).abs() < 0.2, "{got} vs {want}");
+    }
+
+    /// A series longer than the subsampling threshold: its blocks give the closed form too.
+    #[test]
+    fn effective_samples_of_a_long_series_come_from_its_blocks() {
+        let n = 400_000;
+        let e = normals(12, n);
+        let phi = 0.8;
+        let mut ar = vec![0.0; n];
+        for k in 1..n {
+            ar[k] = phi * ar[k - 1] + e[k];
+        }
+        let want = n as f64 * (1.0 - phi) / (1.0 + phi);
+        let got = effective_samples(&ar);
+        assert!((got / want - 1.0).abs() < 0.1, "{got} vs {want}");
+        let white = effective_samples(&e) / n as f64;
+        assert!((white - 1.0).abs() < 0.1, "{white}");
     }
 
     /// A transient that decays into noise: MSER-5 starts the window after it, and the

@@ -229,15 +229,13 @@ pub fn decay_fit(xs: &[f64], ys: &[f64], mean: f64) -> Option<Decay> {
         return decay_fit_samples(&xs[..n], &ys[..n], mean);
     }
     let b = n.div_ceil(DECAY_MAX_SAMPLES);
-    // Blocks aligned to the end; the first, shorter block holds the remainder.
+    // Blocks aligned to the end, all of `b` samples (so evenly spaced where the samples
+    // are, and the decay's powers need no exponential each); the first `n mod b` samples
+    // are left out of the fit.
     let first = n - (n / b) * b;
-    let mut bx = Vec::with_capacity(n / b + 1);
-    let mut by = Vec::with_capacity(n / b + 1);
+    let mut bx = Vec::with_capacity(n / b);
+    let mut by = Vec::with_capacity(n / b);
     let avg = |s: &[f64]| s.iter().sum::<f64>() / s.len() as f64;
-    if first > 0 {
-        bx.push(avg(&xs[..first]));
-        by.push(avg(&ys[..first]));
-    }
     for (cx, cy) in xs[first..n]
         .chunks_exact(b)
         .zip(ys[first..n].chunks_exact(b))

@@ -116,20 +116,45 @@ fn lag_sums(d: &[f64], from: usize, to: usize) -> Vec<f64> {
     out
 }
 
+/// Series longer than this have their autocorrelation estimated from
+/// [`CORRELATION_BLOCKS`] blocks of [`CORRELATION_BLOCK`] samples spread evenly over them
+/// (each lag within its block): 65,536 products per lag instead of n, with the correlation
+/// time of a series of 10^6 samples known to a few per cent either way.
+pub const CORRELATION_SUBSAMPLE_ABOVE: usize = 1 << 16;
+/// The blocks of a long series' autocorrelation estimate.
+pub const CORRELATION_BLOCKS: usize = 16;
+/// Samples per block of a long series' autocorrelation estimate.
+pub const CORRELATION_BLOCK: usize = 4096;
+
 /// Effective sample size of `y` from the initial positive sequence of its autocorrelation
 /// (Geyer 1992): `n / (-1 + 2 sum_m (rho_2m + rho_2m+1))`, summed while the pair sums are
-/// positive (at most 200 lags), clamped to `1..n`.
+/// positive (at most 200 lags), clamped to `1..n`; for a series longer than
+/// [`CORRELATION_SUBSAMPLE_ABOVE`], the autocorrelation from evenly spread blocks of it.
 pub fn effective_samples(y: &[f64]) -> f64 {
     let n = y.len();
     if n < 4 {
         return n as f64;
     }
     let mean = y.iter().sum::<f64>() / n as f64;
-    let d: Vec<f64> = y.iter().map(|v| v - mean).collect();
-    let c0: f64 = dot4(&d, &d);
+    let blocks: Vec<Vec<f64>> = if n > CORRELATION_SUBSAMPLE_ABOVE {
+        let stride = (n - CORRELATION_BLOCK) / (CORRELATION_BLOCKS - 1);
+        (0..CORRELATION_BLOCKS)
+            .map(|b| {
+                let from = b * stride;
+                y[from..from + CORRELATION_BLOCK]
+                    .iter()
+                    .map(|v| v - mean)
+                    .collect()
+            })
+            .collect()
+    } else {
+        vec![y.iter().map(|v| v - mean).collect()]
+    };
+    let c0: f64 = blocks.iter().map(|d| dot4(d, d)).sum();
     if c0 <= 0.0 {
         return n as f64;
     }
+    let len = blocks[0].len();
     // Autocovariances a batch of lags at a time over blocks of the series that stay in the cache.
     let mut cov: Vec<f64> = Vec::new();
     let mut rho = |k: usize| -> f64 {
@@ -137,13 +162,20 @@ pub fn effective_samples(y: &[f64]) -> f64 {
             // A few lags first (a white series stops there), then 16 at a time.
             let from = cov.len();
             let step = if from == 0 { 4 } else { 16 };
-            cov.extend(lag_sums(&d, from, (from + step).min(n)));
+            let to = (from + step).min(len);
+            let mut sums = vec![0.0; to - from];
+            for d in &blocks {
+                for (s, v) in sums.iter_mut().zip(lag_sums(d, from, to)) {
+                    *s += v;
+                }
+            }
+            cov.extend(sums);
         }
         cov[k] / c0
     };
     // At most 200 lags: past them the series is so correlated that n_eff is already at most
     // n / 400, and the sum would cost n^2.
-    let max_lag = (n / 2).min(200);
+    let max_lag = (len / 2).min(200);
     let mut tau = -1.0;
     let mut m = 0;
     while 2 * m + 1 < max_lag {

@@ -70,7 +70,7 @@ pub const MAX_MESH_RADIUS_M: f64 = 500.0;
 /// Read an STL file and check its mesh. A broken mesh is refused with the file, the first
 /// bad facet and, in an ASCII file, its line.
 pub fn load(path: &std::path::Path) -> crate::Result<MeshBody> {
-    let bytes = std::fs::read(path).map_err(|e| crate::Error::io(path, e))?;
+    let bytes = crate::error::read_bytes(path)?;
     crate::io::note_input(path);
     let facets = super::stl::parse(&bytes, path)?;
     let (mesh, origin, repairs) = repair::weld(&facets.tris, repair::WELD_RELATIVE);
