@@ -181,6 +181,11 @@ fn canonical_output(path: &Path) -> Option<PathBuf> {
     Some(parent.canonicalize().ok()?.join(path.file_name()?))
 }
 
+/// Whether two output paths name one file: the same canonical folder and name.
+fn same_file(a: &Path, b: &Path) -> bool {
+    matches!((canonical_output(a), canonical_output(b)), (Some(x), Some(y)) if x == y)
+}
+
 /// Refuse an output path that is an input of the running command, or that exists and is not
 /// a regular file.
 pub fn check_output(path: &Path) -> Result<()> {
@@ -230,18 +235,24 @@ pub fn finish_output(tmp: &Path, dest: &Path) -> Result<()> {
             std::io::Error::other("injected write fault (HYDROFIT_FAULT)"),
         ));
     }
-    let deferred = SESSION.with(|s| match s.borrow_mut().as_mut() {
+    let deferred: bool = SESSION.with(|s| match s.borrow_mut().as_mut() {
         Some(s) if s.defer => {
-            // Written twice in one command: the later version wins.
-            if let Some(k) = s.pending.iter().position(|(_, d)| d == dest) {
-                let (old, _) = s.pending.remove(k);
-                let _ = std::fs::remove_file(old);
+            // Two outputs of one command at one path (`simulate -o t.png`, whose plot is
+            // t.png too): the command fails and nothing is put in place.
+            let same = |d: &PathBuf| d == dest || same_file(d, dest);
+            if s.pending.iter().any(|(_, d)| same(d)) {
+                let _ = std::fs::remove_file(tmp);
+                return Err(Error::invalid(
+                    dest,
+                    None,
+                    "two outputs of this command would be this one file (an option's path is another's, or its derived file): choose distinct output paths",
+                ));
             }
             s.pending.push((tmp.to_path_buf(), dest.to_path_buf()));
-            true
+            Ok(true)
         }
-        _ => false,
-    });
+        _ => Ok(false),
+    })?;
     if !deferred {
         std::fs::rename(tmp, dest).map_err(|e| {
             let _ = std::fs::remove_file(tmp);

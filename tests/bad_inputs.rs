@@ -215,6 +215,11 @@ const CASES: &[Case] = &[
     case(5, "cache folder a file", &[], &["--cache-dir", "example.json", "ingest", "b", "-o", "s.csv"], &["example.json", "--cache-dir", "expected a folder"]),
     case(5, "cache folder /dev/null", &[], &["--cache-dir", "/dev/null", "ingest", "b", "-o", "s.csv"], &["/dev/null", "--cache-dir"]),
     case(5, "cache folder a FIFO", &[Fifo("cf")], &["--cache-dir", "cf", "ingest", "b", "-o", "s.csv"], &["cf", "--cache-dir"]),
+    // Two outputs of one command at one path: refused, and nothing put in place.
+    case(1, "simulate's plot is its trajectory", &[], &["simulate", "s.toml", "-o", "t.png"], &["t.png", "two outputs of this command"]),
+    case(1, "crosscheck's plot is its table", &[], &["crosscheck", "--cad", "c.csv", "-o", "cc.png"], &["cc.png", "two outputs of this command"]),
+    case(1, "buoyancy's mesh is its table", &[], &["buoyancy", "-o", "k.json", "--write-stl", "k.json"], &["k.json", "two outputs of this command"]),
+    case(1, "buoyancy's mesh is its CSV", &[], &["buoyancy", "-o", "k.json", "--write-stl", "k.csv"], &["k.csv", "two outputs of this command"]),
     case(5, "cache folder a dangling link", &[Dangling("cf")], &["--cache-dir", "cf", "ingest", "b", "-o", "s.csv"], &["cf", "symbolic link to nothing"]),
 ];
 

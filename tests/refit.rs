@@ -356,3 +356,25 @@ fn repeats_that_agree_are_fitted_beside_their_originals_and_a_listed_run_must_re
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("density"));
 }
+
+/// A batch refitted onto a file that already holds its runs (the same SHA-256) is refused,
+/// naming the new manifest's line, the previous file and the run: fitted again, each run
+/// would count twice (a set of 5 points became 10 and its standard error fell by about
+/// sqrt(2)). Nothing is written.
+#[test]
+fn a_batch_refitted_onto_a_file_that_holds_its_runs_is_refused() {
+    let out = tempfile::tempdir().unwrap();
+    let example = root().join("cfd_results/example");
+    let (parent, _) = subset(&example, "b", |s| s.case.rudder_deg == -10.0);
+    let b = parent.path().join("b");
+    let (prev, again) = (out.path().join("prev.json"), out.path().join("again.json"));
+    ok(&hydrofit(&[&"fit", &b, &"--allow-partial", &"-o", &prev]));
+    let o = refit(&b, &prev, &again, &[]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("cases.csv:"), "{err}");
+    assert!(err.contains("already points of"), "{err}");
+    assert!(err.contains("prev.json"), "{err}");
+    assert!(err.contains("(same SHA-256)"), "{err}");
+    assert!(!again.exists());
+}

@@ -230,6 +230,52 @@ impl Outcome {
     }
 }
 
+/// Refuse new runs that are already points of the previous file: a run whose first file has
+/// the SHA-256 of a file the previous file records for one of its points (refitting a
+/// batch onto a file that holds it would count every run twice and shrink the standard
+/// errors by about sqrt(2)); `new` are the runs that replace nothing. The error names the
+/// new `cases.csv` line, the previous file and both runs.
+fn check_not_already_in<'a>(
+    old: &[Sample],
+    new: impl Iterator<Item = &'a Sample>,
+    names: &Names,
+) -> Result<()> {
+    let mut known: BTreeMap<&str, &str> = BTreeMap::new();
+    for o in old {
+        for i in &o.inputs {
+            known
+                .entry(i.sha256.as_str())
+                .or_insert(o.case.file.as_str());
+        }
+    }
+    let mut line = None;
+    let mut same = Vec::new();
+    for s in new {
+        let Some(run) = s.inputs.first().and_then(|f| known.get(f.sha256.as_str())) else {
+            continue;
+        };
+        line.get_or_insert(s.case.line);
+        same.push(format!(
+            "line {}: {} is the previous file's run {run} (same SHA-256)",
+            s.case.line, s.case.file
+        ));
+    }
+    if same.is_empty() {
+        return Ok(());
+    }
+    let shown = same[..same.len().min(5)].join("; ");
+    let more = if same.len() > 5 { "; ..." } else { "" };
+    Err(Error::invalid(
+        names.manifest,
+        line,
+        format!(
+            "{} run(s) of the new batch are already points of {}: {shown}{more}; fitting them again would count each twice (leave them out of the new batch's cases.csv)",
+            same.len(),
+            names.old_path.display(),
+        ),
+    ))
+}
+
 /// Merge the previous points `old` with the new batch's runs `new`; `used` says whether the fit will use a run
 /// (a run left out for its convergence replaces nothing).
 pub fn merge(
@@ -246,6 +292,11 @@ pub fn merge(
     }
     let listed: BTreeSet<&str> = policy.listed.iter().map(String::as_str).collect();
     check_listed(&listed, &new, &by_case, names)?;
+    // A run that replaces its case's points (listed, or `replace = "newer"`) replaces itself.
+    let replaces = |s: &Sample| {
+        listed.contains(s.case.file.as_str()) || policy.replace == ReplacePolicy::Newer
+    };
+    check_not_already_in(&old, new.iter().filter(|s| !replaces(s)), names)?;
     let compared = new
         .iter()
         .filter(|s| used(s))
