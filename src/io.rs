@@ -332,6 +332,43 @@ fn stale_pid(name: &str) -> Option<u32> {
     digits.parse().ok()
 }
 
+/// Check a command's outputs before any work: each as [`check_output`] does (not an input
+/// read so far, not a link, folder or special file), and no two of them one file. A command
+/// calls it once its inputs are read and its output paths known, so that a collision fails
+/// at once rather than after minutes of computing.
+pub fn plan_outputs(paths: &[&Path]) -> Result<()> {
+    for (k, p) in paths.iter().enumerate() {
+        check_output(p)?;
+        if paths[..k].iter().any(|q| q == p || same_file(q, p)) {
+            return Err(Error::invalid(
+                p,
+                None,
+                "two outputs of this command would be this one file (an option's path is another's, or its derived file): choose distinct output paths",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Create the output folder `dir` and its parents, refusing by name a part of the path that
+/// exists and is not a folder (`-o man` where `man` is a file), instead of the system's
+/// "File exists".
+pub fn create_folder(dir: &Path) -> Result<()> {
+    let mut at = Some(dir);
+    while let Some(p) = at.filter(|p| !p.as_os_str().is_empty()) {
+        match std::fs::metadata(p) {
+            Ok(m) if m.is_dir() => break,
+            Ok(_) => return Err(Error::invalid(
+                p,
+                None,
+                "exists and is not a folder: expected a folder (or no file) here for the outputs",
+            )),
+            Err(_) => at = p.parent(),
+        }
+    }
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))
+}
+
 /// Write `bytes` to `path` atomically, creating the parent folder if needed.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     check_output(path)?;
@@ -339,7 +376,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),
     };
-    std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
+    create_folder(parent)?;
     let tmp = temporary(path, "");
     let result = (|| {
         let mut f = std::fs::File::create(&tmp)?;

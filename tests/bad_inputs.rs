@@ -39,6 +39,26 @@ enum Edit {
     Folder(&'static str),
     /// Put a symbolic link to nothing at this path, in place of any file there.
     Dangling(&'static str),
+    /// Replace every occurrence of `.1` by `.2` in file `.0` (which must change it).
+    All(&'static str, &'static str, &'static str),
+    /// Edit a JSON file as a value and write it back pretty (a hand edit of a coefficient
+    /// file: a duplicated set, a point of the wrong sign).
+    Json(&'static str, fn(&mut serde_json::Value)),
+    /// Write at this path the text a function makes (an input too large to spell out).
+    Made(&'static str, fn() -> String),
+}
+
+/// An offsets table of 20,000 stations of the report's hull (a spheroid of 1.2 m by
+/// 0.1375 m): a digitised profile far denser than any buoyancy table needs.
+fn dense_offsets() -> String {
+    let n = 20_000;
+    let mut t = String::from("x_m,r_m\n");
+    for i in 0..n {
+        let x = -0.6 + 1.2 * i as f64 / (n - 1) as f64;
+        let r = 0.06875 * (1.0 - (x / 0.6).powi(2)).max(0.0).sqrt();
+        t.push_str(&format!("{x},{r}\n"));
+    }
+    t
 }
 use Edit::*;
 
@@ -107,6 +127,7 @@ const CASES: &[Case] = &[
     case(5, "report binary", &[Bytes("b/runs/r0_xpos_0.3-rfile.out", &[0, 1, 2, 3, 0, 1, 2, 3])], &["ingest", "b", "-o", "s.csv"], &["r0_xpos_0.3-rfile.out"]),
     case(3, "report empty", &[Put("b/runs/r0_xpos_0.3-rfile.out", "")], &["ingest", "b", "-o", "s.csv"], &["r0_xpos_0.3-rfile.out"]),
     case(8, "report missing moment column", &[Sub("b/runs/r0_xpos_0.3-rfile.out", "\"moment-z\")", "\"other-z\")")], &["ingest", "b", "-o", "s.csv"], &["r0_xpos_0.3-rfile.out", "mz"]),
+    case(9, "report flow time 1e300", &[Put("b/runs/r0_xpos_0.3-rfile.out", "\"force-mom-rfile\"\n\"Iteration\" \"force-x etc..\"\n(\"Iteration\" \"force-x\" \"force-y\" \"force-z\" \"moment-x\" \"moment-y\" \"moment-z\" \"flow-time\")\n1 1 2 3 4 5 6 0.01\n2 1 2 3 4 5 6 1e300\n")], &["ingest", "b", "-o", "s.csv"], &["r0_xpos_0.3-rfile.out", "line", "flow-time"]),
     case(5, "report text value", &[Sub("b/runs/r0_xpos_0.3-rfile.out", "\n7 ", "\n7 abc")], &["ingest", "b", "-o", "s.csv"], &["r0_xpos_0.3-rfile.out", "line"]),
     case(8, "report bad continuation", &[Put("b/runs/r0_xpos_0.3-rfile_1.out", "garbage\n1 2 3\n")], &["ingest", "b", "-o", "s.csv"], &["r0_xpos_0.3-rfile_1.out"]),
     case(5, "frp two-number vector", &[Sub("b/runs/r-7.5_zneg_0.6.frp", "Net                       (-0.066780109 0.00048095064 -25.173108)", "Net                       (-0.066780109 0.00048095064)")], &["ingest", "b", "-o", "s.csv"], &["r-7.5_zneg_0.6.frp", "line"]),
@@ -131,6 +152,7 @@ const CASES: &[Case] = &[
     case(8, "offsets negative r", &[Put("o.toml", "name = \"o\"\n[[piece]]\nkind = \"offsets\"\nfile = \"o.csv\"\n"), Put("o.csv", "x_m,r_m\n-0.6,0\n-0.5,-0.05\n0,0.06875\n0.5,0.05\n0.6,0\n")], &["buoyancy", "--hull", "o.toml", "-o", "t.json"], &["o.csv", "line"]),
     case(8, "offsets text", &[Put("o.toml", "name = \"o\"\n[[piece]]\nkind = \"offsets\"\nfile = \"o.csv\"\n"), Put("o.csv", "x_m,r_m\n-0.6,0\n-0.5,abc\n0,0.06875\n0.5,0.05\n0.6,0\n")], &["buoyancy", "--hull", "o.toml", "-o", "t.json"], &["o.csv", "line"]),
     case(5, "offsets one column", &[Put("o.toml", "name = \"o\"\n[[piece]]\nkind = \"offsets\"\nfile = \"o.csv\"\n"), Put("o.csv", "x_m,r_m\n-0.6,0\n-0.5\n0,0.06875\n0.5,0.05\n0.6,0\n")], &["buoyancy", "--hull", "o.toml", "-o", "t.json"], &["o.csv", "line"]),
+    case(8, "offsets 20000 stations", &[Put("o.toml", "name = \"o\"\n[[piece]]\nkind = \"offsets\"\nfile = \"o.csv\"\n"), Made("o.csv", dense_offsets)], &["buoyancy", "--hull", "o.toml", "-o", "t.json"], &["o.toml", "20000 offsets stations", "at most 5000"]),
     case(8, "offsets one station", &[Put("o.toml", "name = \"o\"\n[[piece]]\nkind = \"offsets\"\nfile = \"o.csv\"\n"), Put("o.csv", "x_m,r_m\n0,0.05\n")], &["buoyancy", "--hull", "o.toml", "-o", "t.json"], &["o.csv"]),
     case(5, "stl truncated", &[Cut("m.stl", 50)], &["buoyancy", "--stl", "m.stl", "-o", "t.json"], &["m.stl", "header says"]),
     case(6, "stl ascii syntax", &[Fixture("x.stl", "ascii-syntax.stl")], &["buoyancy", "--stl", "x.stl", "-o", "t.json"], &["x.stl", "line"]),
@@ -221,7 +243,80 @@ const CASES: &[Case] = &[
     case(1, "buoyancy's mesh is its table", &[], &["buoyancy", "-o", "k.json", "--write-stl", "k.json"], &["k.json", "two outputs of this command"]),
     case(1, "buoyancy's mesh is its CSV", &[], &["buoyancy", "-o", "k.json", "--write-stl", "k.csv"], &["k.csv", "two outputs of this command"]),
     case(5, "cache folder a dangling link", &[Dangling("cf")], &["--cache-dir", "cf", "ingest", "b", "-o", "s.csv"], &["cf", "symbolic link to nothing"]),
+    // Second pass (every setting that scales work has a domain and a cap wherever it is
+    // read; ranges; messages that name the key; coefficient files checked on every read).
+    case(4, "scenario panels 100000", &[Append("s.toml", PANELS_100000)], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "added_mass.panels", "line"]),
+    case(4, "scenario panels 12000 manoeuvres", &[Append("s.toml", "\n[added_mass]\npanels = 12000\n")], &["manoeuvres", "s.toml", "-o", "man"], &["s.toml", "added_mass.panels", "line"]),
+    case(3, "scenario panels 8", &[Append("s.toml", "\n[added_mass]\npanels = 8\n")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "added_mass.panels"]),
+    case(3, "heading event 1e300", &[Append("s.toml", "\n[[event]]\nt_s = 1.0\naction = \"heading\"\nvalue = 1e300\n")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "heading within"]),
+    case(3, "heading event -1e9", &[Append("s.toml", "\n[[event]]\nt_s = 1.0\naction = \"heading\"\nvalue = -1e9\n")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "heading within"]),
+    case(3, "depth event 1e6", &[Append("s.toml", "\n[[event]]\nt_s = 1.0\naction = \"depth\"\nvalue = 1e6\n")], &["simulate", "s.toml", "-o", "t.csv"], &["s.toml", "depth value from 0 to"]),
+    case(4, "validate draws 1e9", &[], &["validate", "--draws", "1000000000", "-o", "v"], &["--draws", "from 2 to 5000"]),
+    case(4, "validate max draws 1e12", &[], &["validate", "--max-draws", "1000000000000", "-o", "v"], &["--max-draws", "from 2 to 5000"]),
+    case(3, "validate draws 0", &[], &["validate", "--draws", "0", "-o", "v"], &["--draws", "from 2 to 5000"]),
+    case(3, "validate max draws below draws", &[], &["validate", "--draws", "300", "--max-draws", "200", "-o", "v"], &["--max-draws", "below --draws"]),
+    case(3, "validate threads 0", &[], &["validate", "--threads", "0", "-o", "v"], &["--threads", "from 1 to 1024"]),
+    case(4, "export speed 1e-300", &[], &["export", "--to", "stonefish", "example.json", "--speed", "1e-300", "-o", "s.xml"], &["--speed", "0.01 to 50 m/s"]),
+    case(3, "export speed 100", &[], &["export", "--to", "stonefish", "example.json", "--speed", "100", "-o", "s.xml"], &["--speed", "0.01 to 50 m/s"]),
+    case(3, "equilibrium cog z 1e300", &[], &["equilibrium", "--cog-z", "1e300"], &["--cog-z", "within 500 m"]),
+    case(3, "equilibrium cog x 1e6", &[], &["equilibrium", "--cog-x", "1e6"], &["--cog-x", "within 500 m"]),
+    case(3, "synth noise scale 1e300", &[], &["synth", "syn", "--noise-scale", "1e300"], &["--noise-scale", "0 to 1000"]),
+    case(3, "synth noise scale negative", &[], &["synth", "syn", "--noise-scale=-1"], &["--noise-scale"]),
+    case(3, "force report centre 1e300", &[Sub("b/runs/r-7.5_zneg_0.6.frp", "Moment Center (-0.6 0 0)", "Moment Center (1e300 0 0)")], &["ingest", "b", "-o", "s.csv"], &["r-7.5_zneg_0.6.frp", "Moment Center", "within 500 m", "line"]),
+    case(3, "force report centre in mm", &[Sub("b/runs/r-7.5_zneg_0.6.frp", "Moment Center (-0.6 0 0)", "Moment Center (-600 0 0)")], &["ingest", "b", "-o", "s.csv"], &["r-7.5_zneg_0.6.frp", "millimetres", "line"]),
+    case(5, "force report without centre, batch.toml none", &[All("b/runs/r-7.5_zneg_0.6.frp", "Moments - Moment Center (-0.6 0 0)", "Moments"), Sub("b/batch.toml", "centre_m = [0.0, 0.0, 0.0]", "")], &["ingest", "b", "-o", "s.csv"], &["r-7.5_zneg_0.6.frp", "no 'Moment Center", "centre_m"]),
+    case(8, "force report without moments", &[Put("b/runs/r-7.5_zneg_0.6.frp", FORCES_ONLY)], &["ingest", "b", "-o", "s.csv"], &["r-7.5_zneg_0.6.frp", "no value for mx", "Moments - Moment Center"]),
+    case(3, "batch centre 600 m", &[Sub("b/batch.toml", "centre_m = [0.0, 0.0, 0.0]", "centre_m = [600.0, 0.0, 0.0]")], &["ingest", "b", "-o", "s.csv"], &["batch.toml", "centre_m", "within 500 m", "line"]),
+    case(4, "fit min_points 1e6", &[Append("b/batch.toml", "[fit]\nmin_points = 1000000\n")], &["fit", "b", "-o", "c.json"], &["batch.toml", "fit.min_points", "1000000", "line"]),
+    case(3, "fit min_points 2", &[Append("b/batch.toml", "[fit]\nmin_points = 2\n")], &["fit", "b", "-o", "c.json"], &["batch.toml", "fit.min_points", "line"]),
+    case(3, "fit zero on the diagonal", &[Append("b/batch.toml", "[fit]\nzero = [\"X:u\"]\n")], &["fit", "b", "-o", "c.json"], &["batch.toml", "fit.zero", "diagonal damping", "line"]),
+    case(8, "fit outlier_alpha 2", &[Append("b/batch.toml", "[fit]\noutlier_alpha = 2.0\n")], &["fit", "b", "-o", "c.json"], &["batch.toml", "fit.outlier_alpha", "found 2", "line"]),
+    case(8, "fit noise_alpha 0", &[Append("b/batch.toml", "[fit]\nnoise_alpha = 0.0\n")], &["fit", "b", "-o", "c.json"], &["batch.toml", "fit.noise_alpha", "line"]),
+    case(8, "fit consistency_alpha 1", &[Append("b/batch.toml", "[fit]\nconsistency_alpha = 1.0\n")], &["fit", "b", "-o", "c.json"], &["batch.toml", "fit.consistency_alpha", "line"]),
+    case(8, "fit outlier_min_deviation -1", &[Append("b/batch.toml", "[fit]\noutlier_min_deviation = -1.0\n")], &["fit", "b", "-o", "c.json"], &["batch.toml", "fit.outlier_min_deviation", "line"]),
+    case(8, "manifest column twice", &[Sub("b/cases.csv", "file,rudder_deg,axis,direction,speed_mps", "file,rudder_deg,axis,direction,speed_mps,drift_deg,drift_deg")], &["ingest", "b", "-o", "s.csv"], &["cases.csv", "'drift_deg' appears twice", "line"]),
+    case(3, "coef negative std_error", &[Sub("example.json", "0.004412303424138858", "-0.004412303424138858")], &["simulate", "s.toml", "-o", "t.csv"], &["example.json", "std_error", "at least 0", "line"]),
+    case(3, "coef 1e300 coefficient diff", &[Sub("example.json", "-1.4935562356276506", "1e300")], &["diff", "example.json", "example.json"], &["example.json", "linear[0]", "within 1e20", "line"]),
+    case(3, "coef flipped quadratic export", &[Sub("example.json", "-11.256643547157708", "11.256643547157708")], &["export", "--to", "uuv", "example.json", "-o", "u.urdf"], &["example.json", "opposes the motion", "line"]),
+    case(3, "coef flipped quadratic manoeuvres", &[Sub("example.json", "-11.256643547157708", "11.256643547157708")], &["manoeuvres", "s.toml", "-o", "man"], &["example.json", "opposes the motion"]),
+    case(3, "coef duplicated set", &[Json("example.json", duplicate_set)], &["export", "--to", "gz", "example.json", "-o", "g.sdf"], &["example.json", "a second", "line"]),
+    case(3, "coef duplicated point", &[Json("example.json", duplicate_point)], &["refit", "b", "--previous", "example.json", "-o", "r.json"], &["example.json", "counted twice", "line"]),
+    case(3, "coef point of the wrong sign", &[Json("example.json", |v| v["sets"][0]["points"][0]["nu"] = (-0.3).into())], &["refit", "b", "--previous", "example.json", "-o", "r.json"], &["example.json", "points[0].nu", "line"]),
+    case(3, "coef point tau 1e300", &[Json("example.json", |v| v["sets"][0]["points"][1]["tau"][0] = 1e300.into())], &["refit", "b", "--previous", "example.json", "--refit-all", "-o", "r.json"], &["example.json", "points[1].tau[0]", "line"]),
+    case(3, "coef point negative uncertainty", &[Json("example.json", |v| v["sets"][0]["points"][0]["uncertainty"][2] = (-1e-5).into())], &["validate", "--coefficients", "example.json", "-o", "v"], &["example.json", "uncertainty[2]", "line"]),
+    case(3, "coef point nu 1e6", &[Json("example.json", |v| v["sets"][0]["points"][0]["nu"] = 1e6.into())], &["diff", "example.json", "example.json"], &["example.json", "within 50 m/s", "line"]),
+    case(3, "coef std_error 1e300", &[Json("example.json", |v| v["sets"][0]["stats"][0]["std_error"][1] = 1e300.into())], &["diff", "example.json", "example.json"], &["example.json", "std_error[1]", "line"]),
+    case(8, "manoeuvres output folder a file", &[Put("man", "a file")], &["manoeuvres", "s.toml", "-o", "man"], &["man", "not a folder"]),
+    case(8, "diff plots folder a file", &[Put("pf", "a file")], &["diff", "example.json", "example.json", "--plots", "pf"], &["pf", "not a folder"]),
+    case(8, "buoyancy plots folder under a file", &[Put("pf", "a file")], &["buoyancy", "--hull", "h.toml", "-o", "t.json", "--plots", "pf/sub"], &["pf", "not a folder"]),
+    case(1, "buoyancy's CSV is its offsets table, refused before any work", &[Put("m2.toml", "name = \"m2\"\n[[piece]]\nkind = \"offsets\"\nfile = \"m2.csv\"\n"), Put("m2.csv", "x_m,r_m\n-0.6,0.06875\n0.6,0.06875\n")], &["buoyancy", "--hull", "m2.toml", "-o", "m2.json"], &["m2.csv", "overwrite an input"]),
+    case(5, "refit onto a file whose sets record no points", &[Json("example.json", strip_points)], &["refit", "b", "--previous", "example.json", "-o", "r.json"], &["example.json", "record no points"]),
+    case(1, "buoyancy --stl outputs collide", &[], &["buoyancy", "--stl", "m.stl", "-o", "k.csv"], &["k.csv", "two outputs of this command"]),
 ];
+
+const PANELS_100000: &str = "\n[added_mass]\npanels = 100000\n";
+
+/// A force report of one Forces block and no Moments block.
+const FORCES_ONLY: &str = "Forces\n                          Forces [N]\nZone                      Pressure                                      Viscous                                       Total\nhull                      (-0.060102098 0.00043285557 -22.655797)       (-0.010606253 7.6384557e-05 -0.00014545214)   (-0.070708351 0.00050923994 -22.655942)\n------------------------- --------------------------------------------- --------------------------------------------- ---------------------------------------------\nNet                       (-0.060102098 0.00043285557 -22.655797)       (-0.010606253 7.6384557e-05 -0.00014545214)   (-0.070708351 0.00050923994 -22.655942)\n";
+
+/// The first set written again after itself.
+fn duplicate_set(v: &mut serde_json::Value) {
+    let first = v["sets"][0].clone();
+    v["sets"].as_array_mut().unwrap().insert(1, first);
+}
+
+/// Every set's points removed, as files before version 2 were written.
+fn strip_points(v: &mut serde_json::Value) {
+    for s in v["sets"].as_array_mut().unwrap() {
+        s.as_object_mut().unwrap().remove("points");
+    }
+}
+
+/// The first set's first point written twice.
+fn duplicate_point(v: &mut serde_json::Value) {
+    let p = v["sets"][0]["points"][0].clone();
+    v["sets"][0]["points"].as_array_mut().unwrap().push(p);
+}
 
 /// The folder every case starts from: the one of `outputs.rs` (the example's rudder 0 surge
 /// runs in `b/`, a scenario and its coefficient file, a hull, an STL mesh, a CAD table), with
@@ -287,6 +382,21 @@ fn apply(dir: &Path, e: &Edit) {
         Dangling(p) => {
             let _ = std::fs::remove_file(path(p));
             std::os::unix::fs::symlink(dir.join("nothing-here"), path(p)).unwrap();
+        }
+        All(p, from, to) => {
+            let text = std::fs::read_to_string(path(p)).unwrap();
+            let new = text.replace(from, to);
+            assert_ne!(new, text, "the edit of {p} did not apply: '{from}'");
+            std::fs::write(path(p), new).unwrap();
+        }
+        Made(p, make) => {
+            crate::write(dir, p, &make());
+        }
+        Json(p, edit) => {
+            let mut v: serde_json::Value =
+                serde_json::from_str(&std::fs::read_to_string(path(p)).unwrap()).unwrap();
+            edit(&mut v);
+            std::fs::write(path(p), serde_json::to_string_pretty(&v).unwrap()).unwrap();
         }
     }
 }

@@ -103,7 +103,7 @@ fn a_cached_fit_writes_the_same_bytes_as_a_fresh_one() {
             assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
             (
                 std::fs::read(o.join("c.json")).unwrap(),
-                std::fs::read(o.join("fit-report.md")).unwrap(),
+                std::fs::read(o.join("c-fit-report.md")).unwrap(),
             )
         };
         let fresh = fit(None, &format!("{name}-fresh"));
@@ -130,43 +130,62 @@ fn the_cache_sweeps_other_builds_stale_folders_the_flat_layout_and_old_temporary
     let here = cache::build_dir(&c);
     std::fs::create_dir_all(&here).unwrap();
     let key = |d: char| d.to_string().repeat(64);
-    // Another build's folder untouched for 8 days, one used yesterday, and a stale one
-    // that also holds a file of the user's.
-    let (stale, recent, mixed) = (
+    // What the cache writes: an entry of its key, with its payload's checksum.
+    let real = |k: &str| cache::entry_text(k, format!("payload of {k}")).unwrap();
+    // Another build's folder untouched for 8 days, one used yesterday, a stale one that
+    // also holds a file of the user's, and a stale one of files that only look like
+    // entries (the name, not the content).
+    let (stale, recent, mixed, lookalike) = (
         c.join("0123456789abcdef"),
         c.join("fedcba9876543210"),
         c.join("00000000ffffffff"),
+        c.join("abababababababab"),
     );
     for d in [&stale, &recent, &mixed] {
         std::fs::create_dir_all(d).unwrap();
-        std::fs::write(d.join(format!("{}.json", key('a'))), "{}").unwrap();
+        std::fs::write(d.join(format!("{}.json", key('a'))), real(&key('a'))).unwrap();
     }
+    std::fs::create_dir_all(&lookalike).unwrap();
+    std::fs::write(lookalike.join(format!("{}.json", key('a'))), "{}").unwrap();
     std::fs::write(mixed.join("notes.txt"), "mine").unwrap();
-    age(&stale, cache::STALE_BUILD_DAYS + 1);
-    age(&mixed, cache::STALE_BUILD_DAYS + 1);
+    for d in [&stale, &mixed, &lookalike] {
+        age(d, cache::STALE_BUILD_DAYS + 1);
+    }
     age(&recent, 1);
-    // The flat layout's entry and temporary file; this build's temporary files, one from a
-    // command killed two days ago and one being written now; one of this build's entries;
-    // files of the user's that only look alike.
+    // The flat layout's entry and temporary file (cut short by a kill); this build's
+    // temporary files, one from a command killed two days ago and one being written now;
+    // one of this build's entries; files of the user's that only look alike, by name
+    // (a JSON named as an entry, a temporary's name) or by content (an entry of another
+    // key, a payload that fails its checksum).
     let (flat, flat_tmp) = (
         c.join(format!("{}.json", key('b'))),
         c.join(format!(".{}.1.0.tmp", key('b'))),
     );
-    std::fs::write(&flat, "{}").unwrap();
-    std::fs::write(&flat_tmp, "").unwrap();
+    std::fs::write(&flat, real(&key('b'))).unwrap();
+    std::fs::write(&flat_tmp, &real(&key('b'))[..40]).unwrap();
     let (killed, writing) = (
         here.join(format!(".{}.1.0.tmp", key('c'))),
         here.join(format!(".{}.2.0.tmp", key('c'))),
     );
-    std::fs::write(&killed, "half").unwrap();
-    std::fs::write(&writing, "half").unwrap();
+    std::fs::write(&killed, &real(&key('c'))[..50]).unwrap();
+    std::fs::write(&writing, &real(&key('c'))[..50]).unwrap();
     age(&killed, 2);
     let entry = here.join(format!("{}.json", key('d')));
-    std::fs::write(&entry, "{}").unwrap();
-    let mine = [c.join("example.json"), c.join(".draft.tmp")];
-    for p in &mine {
+    std::fs::write(&entry, real(&key('d'))).unwrap();
+    let forged = real(&key('f')).replace("payload of", "payload changed");
+    let mine = [
+        c.join("example.json"),
+        c.join(".draft.tmp"),
+        c.join(format!("{}.json", key('e'))),
+        c.join(format!(".{}.3.0.tmp", key('e'))),
+        c.join(format!("{}.json", key('9'))),
+        c.join(format!("{}.json", key('f'))),
+    ];
+    for p in &mine[..4] {
         std::fs::write(p, "mine").unwrap();
     }
+    std::fs::write(&mine[4], real(&key('8'))).unwrap();
+    std::fs::write(&mine[5], forged).unwrap();
     cache::sweep(&c);
     assert!(!stale.exists(), "a stale build's folder is removed");
     assert!(
@@ -180,8 +199,10 @@ fn the_cache_sweeps_other_builds_stale_folders_the_flat_layout_and_old_temporary
     );
     assert!(writing.exists() && entry.exists());
     assert!(
-        mine.iter().all(|p| p.exists()) && mixed.join("notes.txt").exists(),
-        "a file the cache did not write is never removed"
+        mine.iter().all(|p| p.exists())
+            && mixed.join("notes.txt").exists()
+            && lookalike.join(format!("{}.json", key('a'))).exists(),
+        "a file the cache did not write is never removed, whatever its name"
     );
     // A cache that does not exist yet is no error.
     cache::sweep(&tmp.path().join("none"));

@@ -172,7 +172,7 @@ fn a_campaign_with_combined_runs_is_made_and_fitted_from_the_command_line() {
     let f = hydrosim::coefficients::CoefficientFile::read(&coef).unwrap();
     assert_eq!(f.version, 4);
     assert!(f.manoeuvring.is_some());
-    let report = std::fs::read_to_string(dir.path().join("fit-report.md")).unwrap();
+    let report = std::fs::read_to_string(dir.path().join("campaign-fit-report.md")).unwrap();
     assert!(report.contains("## Manoeuvring derivatives"));
     assert!(report.contains("| N | u v |"));
 }
@@ -268,14 +268,31 @@ fn fit_on_a_partial_batch_with_allow_partial_says_what_is_missing() {
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let out = String::from_utf8_lossy(&o.stdout);
-    assert!(elsewhere.join("x.json").exists() && elsewhere.join("fit-report.md").exists());
+    assert!(elsewhere.join("x.json").exists() && elsewhere.join("x-fit-report.md").exists());
     assert!(!dir.path().join("reports").exists());
     assert!(
         out.contains(&format!(
             "fit report: {}",
-            elsewhere.join("fit-report.md").display()
+            elsewhere.join("x-fit-report.md").display()
         )),
         "{out}"
+    );
+    // A second fit into the same folder keeps the first one's report.
+    let first = std::fs::read(elsewhere.join("x-fit-report.md")).unwrap();
+    let o = hydrofit()
+        .current_dir(dir.path())
+        .arg("fit")
+        .arg(dir.path())
+        .arg("-o")
+        .arg(elsewhere.join("y.json"))
+        .arg("--allow-partial")
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(elsewhere.join("y-fit-report.md").exists());
+    assert_eq!(
+        std::fs::read(elsewhere.join("x-fit-report.md")).unwrap(),
+        first
     );
 }
 
@@ -386,7 +403,7 @@ fn a_set_with_no_more_points_than_terms_is_flagged_unverifiable_everywhere() {
         .iter()
         .filter(|s| s.points.len() == 5)
         .all(|s| s.stats.iter().all(|st| !st.unverifiable)));
-    let report = std::fs::read_to_string(dir.path().join("fit-report.md")).unwrap();
+    let report = std::fs::read_to_string(dir.path().join("out-fit-report.md")).unwrap();
     assert!(report.contains("## Unverifiable series"), "{report}");
 }
 

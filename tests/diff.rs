@@ -136,3 +136,21 @@ fn a_file_against_itself_changes_nothing_and_the_command_writes_markdown_json_an
         assert!(t["correlation"].as_f64().unwrap() > 1.0 - 1e-9, "{t}");
     }
 }
+
+#[test]
+fn files_of_different_water_density_are_said_to_differ_in_density_with_the_ratio() {
+    let a = CoefficientFile::read(&root().join("coefficients/example.json")).unwrap();
+    let mut b = a.clone();
+    b.density_kg_m3 = 1000.0;
+    let d = diff::compare(&a, &b, 0.05);
+    assert_eq!(d.density_kg_m3, [1025.0, 1000.0]);
+    let md = diff::markdown(&d, "a.json", "b.json");
+    // 1000 / 1025 - 1 = -2.439 %.
+    assert!(
+        md.contains("**Density differs**: 1025 kg/m^3 in a.json, 1000 kg/m^3 in b.json")
+            && md.contains("-2.44 %"),
+        "{md}"
+    );
+    let same = diff::markdown(&diff::compare(&a, &a, 0.05), "a.json", "a.json");
+    assert!(!same.contains("Density differs"), "{same}");
+}

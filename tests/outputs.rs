@@ -213,7 +213,7 @@ fn a_fit_whose_plots_cannot_be_written_leaves_no_coefficient_file_and_no_report(
             .unwrap()
             .contains("hydrofit.coefficients")
     );
-    assert!(dir.path().join("out/fit-report.md").exists());
+    assert!(dir.path().join("out/coefficients-fit-report.md").exists());
     assert!(dir.path().join("plots").read_dir().unwrap().count() > 5);
 }
 

@@ -322,7 +322,22 @@ fn a_monitor_history_written_against_flow_time_is_read_in_time_order() {
     // A negative time names its line.
     let bad = fluent::parse("\"m\"\n\"Flow Time\" \"cd\"\n0.01 1\n-0.02 1\n", p()).unwrap_err();
     assert_eq!(bad.line, Some(4), "{bad}");
-    assert!(bad.to_string().contains("non-negative Flow Time"), "{bad}");
+    assert!(
+        bad.to_string().contains("Flow Time from 0 to 1e9 s"),
+        "{bad}"
+    );
+    // So does a time beyond any run's (a corrupt print whose square would overflow the
+    // trend's sums), as an index and as a `flow-time` column of an iteration history.
+    let bad = fluent::parse("\"m\"\n\"Flow Time\" \"cd\"\n0.01 1\n1e300 1\n", p()).unwrap_err();
+    assert_eq!(bad.line, Some(4), "{bad}");
+    assert!(bad.to_string().contains("found 1e300"), "{bad}");
+    let text = "\"r\"\n\"Iteration\" \"cd etc..\"\n(\"Iteration\" \"cd\" \"flow-time\")\n1 1 0.01\n2 1 1e300\n3 1 0.03\n";
+    let bad = fluent::parse(text, p()).unwrap_err();
+    assert_eq!(bad.line, Some(5), "{bad}");
+    assert!(
+        bad.to_string().contains("flow-time from 0 to 1e9 s"),
+        "{bad}"
+    );
 }
 
 /// Every report file of the fixtures (real Fluent 2022R2 exports, the Roddy series) reads the

@@ -626,7 +626,10 @@ fn a_real_transcript_with_forces_and_no_moments_is_a_forces_only_run() {
         "velocity = \"body\"\n[grid]\nrudder_deg = [0]\naxes = [\"x\"]\ndirections = [\"+\"]\nspeeds_mps = [1]\n",
     );
     let e = batch::load(dir.path()).unwrap_err().to_string();
-    assert!(e.contains(name) && e.contains("no column for mx"), "{e}");
+    assert!(
+        e.contains(name) && e.contains("no value for mx") && e.contains("Moment Center"),
+        "{e}"
+    );
 }
 
 /// The example's report-file runs at rudder 0 along CFD x, each split into a forces file and

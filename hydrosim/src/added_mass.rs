@@ -10,7 +10,7 @@
 pub use crate::coefficients::added_mass::AddedMassMethod;
 use crate::coefficients::added_mass::{AddedMass, AddedMassConvergence};
 use crate::hull::Hull;
-use crate::panel::{self, PanelError, DEFAULT_PANELS};
+use crate::panel::{self, PanelError, DEFAULT_PANELS, MAX_PANELS, MIN_PANELS};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -31,6 +31,20 @@ impl Default for AddedMassSettings {
             method: AddedMassMethod::Panel,
             panels: DEFAULT_PANELS,
         }
+    }
+}
+
+impl AddedMassSettings {
+    /// Every setting in its domain, the message naming the key (`added_mass.panels`: 16 to
+    /// [`MAX_PANELS`]), as `batch.toml`, a scenario and the command line all require.
+    pub fn check(&self) -> Result<(), String> {
+        if !(MIN_PANELS..=MAX_PANELS).contains(&self.panels) {
+            return Err(format!(
+                "added_mass.panels must be {MIN_PANELS} to {MAX_PANELS} (4000 panels and their half take about 45 s and 0.5 GB, and the matrices grow as the square of the count; more only costs), found {}",
+                self.panels
+            ));
+        }
+        Ok(())
     }
 }
 

@@ -7,6 +7,12 @@ use serde::{Deserialize, Serialize};
 /// The largest thrust an event may command, N.
 pub const MAX_THRUST_N: f64 = 10_000.0;
 
+/// The deepest a scenario may start or a depth hold may aim, m: the deepest ocean.
+pub const MAX_DEPTH_M: f64 = 11_000.0;
+
+/// The largest heading a heading event may command, degrees either way: one full turn.
+pub const MAX_HEADING_DEG: f64 = 360.0;
+
 /// What an event does, with its value in the code's units (radians, N, m).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Action {
@@ -125,7 +131,7 @@ impl TryFrom<EventRecord> for Event {
             return Err(format!("{at}: t_s must be a finite time in s"));
         }
         if let Some(v) = r.value.filter(|v| !v.is_finite()) {
-            return Err(format!("{at}: value must be finite, found {v}"));
+            return Err(format!("{at}: value must be finite, found {v:?}"));
         }
         let need = |what: &str| {
             r.value
@@ -143,23 +149,34 @@ impl TryFrom<EventRecord> for Event {
             ActionName::Thrust => match r.value {
                 Some(t) if t.abs() > MAX_THRUST_N => {
                     return Err(format!(
-                        "{at} needs a thrust within +-{MAX_THRUST_N} N (a thruster of a robot this size gives tens of newtons), found {t}"
+                        "{at} needs a thrust within +-{MAX_THRUST_N} N (a thruster of a robot this size gives tens of newtons), found {t:?}"
                     ))
                 }
                 v => Action::Thrust { thrust_n: v },
             },
-            ActionName::Heading => Action::Heading {
-                heading_rad: need("degrees")?.to_radians(),
+            ActionName::Heading => match need("degrees")? {
+                h if h.abs() <= MAX_HEADING_DEG => Action::Heading {
+                    heading_rad: h.to_radians(),
+                },
+                h => {
+                    return Err(format!(
+                        "{at} needs a heading within +-{MAX_HEADING_DEG} degrees (0 north, 90 east), found {h:?}"
+                    ))
+                }
             },
             ActionName::Depth => match need("m")? {
-                d if d >= 0.0 => Action::Depth { depth_m: d },
-                d => return Err(format!("{at} needs a depth value >= 0 m, found {d}")),
+                d if (0.0..=MAX_DEPTH_M).contains(&d) => Action::Depth { depth_m: d },
+                d => {
+                    return Err(format!(
+                        "{at} needs a depth value from 0 to {MAX_DEPTH_M} m (the deepest ocean), found {d:?}"
+                    ))
+                }
             },
             ActionName::Pitch => match need("degrees")? {
                 p if p.abs() < 90.0 => Action::Pitch {
                     pitch_rad: p.to_radians(),
                 },
-                p => return Err(format!("{at} needs a value within +-90 degrees, found {p}")),
+                p => return Err(format!("{at} needs a value within +-90 degrees, found {p:?}")),
             },
             ActionName::Zigzag => {
                 let v = need("degrees")?;

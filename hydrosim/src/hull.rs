@@ -262,6 +262,11 @@ fn check_offsets(k: usize, x: &[f64], r: &[f64]) -> Result<(), HullError> {
 /// the numbers are almost surely in millimetres.
 pub const MAX_REACH_M: f64 = 500.0;
 
+/// The most offsets stations a hull may have, over all its pieces: a buoyancy table's cost
+/// grows with them (about 8 ms per station for the default table on 2 busy cores, so 40 s
+/// at the cap), and a faired profile needs a few hundred at most: resample a denser one.
+pub const MAX_STATIONS: usize = 5000;
+
 /// Why a hull description is not valid.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{message}")]
@@ -342,6 +347,20 @@ impl Hull {
     pub fn validate(&self) -> Result<(), HullError> {
         if self.pieces.is_empty() {
             return Err(HullError::new("a hull needs at least one [[piece]]"));
+        }
+        let stations: usize = self
+            .pieces
+            .iter()
+            .map(|p| match p {
+                Piece::Offsets { x, .. } => x.len(),
+                _ => 0,
+            })
+            .sum();
+        if stations > MAX_STATIONS {
+            return Err(HullError::new(format!(
+                "the hull has {stations} offsets stations: expected at most {MAX_STATIONS} (a buoyancy table costs about 8 ms per station here, so this one about {:.0} s; resample the profile)",
+                stations as f64 * 0.008
+            )));
         }
         for (k, p) in self.pieces.iter().enumerate() {
             if let Piece::Offsets { x, r, file } = p {

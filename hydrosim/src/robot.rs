@@ -93,19 +93,19 @@ impl Robot {
         }
         if !(500.0..=2000.0).contains(&self.density_kg_m3) {
             return Err(format!(
-                "robot.density_kg_m3: expected a water density from 500 to 2000 kg/m^3, found {}",
+                "robot.density_kg_m3: expected a water density from 500 to 2000 kg/m^3, found {:?}",
                 self.density_kg_m3
             ));
         }
         if !(self.rudder_limit_deg >= 0.0 && self.rudder_limit_deg <= 90.0) {
             return Err(format!(
-                "robot.rudder_limit_deg: expected a rudder stop from 0 (no rudder) to 90 degrees, found {}",
+                "robot.rudder_limit_deg: expected a rudder stop from 0 (no rudder) to 90 degrees, found {:?}",
                 self.rudder_limit_deg
             ));
         }
         if !self.thrust_n.is_finite() || self.thrust_n.abs() > crate::event::MAX_THRUST_N {
             return Err(format!(
-                "robot.thrust_n: expected a thrust within +-{} N, found {}",
+                "robot.thrust_n: expected a thrust within +-{} N, found {:?}",
                 crate::event::MAX_THRUST_N,
                 self.thrust_n
             ));

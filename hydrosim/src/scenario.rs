@@ -31,7 +31,7 @@ use crate::lift::LiftSettings;
 use crate::robot::Robot;
 use serde::{Deserialize, Serialize};
 
-pub use crate::event::{Action, ActionName, Event, EventRecord};
+pub use crate::event::{Action, ActionName, Event, EventRecord, MAX_DEPTH_M};
 
 /// Which damping model the simulation uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -96,9 +96,6 @@ pub struct Initial {
     /// Thrust, N.
     pub thrust_n: f64,
 }
-
-/// The deepest a scenario may start, m: the deepest ocean.
-pub const MAX_DEPTH_M: f64 = 11_000.0;
 
 impl Initial {
     /// Each value finite and in its physical domain, the message naming its key.
@@ -380,6 +377,7 @@ impl Scenario {
             }
         }
         self.check_cost()?;
+        self.added_mass.check().map_err(ScenarioError::new)?;
         self.initial.check()?;
         self.robot.check().map_err(ScenarioError::new)?;
         for (k, e) in self.events.iter().enumerate() {
@@ -398,7 +396,7 @@ impl Scenario {
             };
             if let Some(a) = rudder.filter(|a| a.abs() > limit.to_radians()) {
                 return Err(format!(
-                    "{} event at {} s needs a rudder value within +-{limit} degrees, found {}",
+                    "{} event at {} s needs a rudder value within +-{limit} degrees, found {:?}",
                     if matches!(e.action, Action::Zigzag { .. }) {
                         "zigzag"
                     } else {

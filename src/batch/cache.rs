@@ -158,29 +158,65 @@ fn files_of(d: &Path) -> Vec<(PathBuf, Option<CacheFile>)> {
         .unwrap_or_default()
 }
 
+/// The start of every entry as [`write_entry`] serialises it (`schema` is its first field).
+const ENTRY_PREFIX: &str = "{\"schema\":\"hydrofit.cache\",";
+
+/// Whether the file at `p`, named as the cache names `kind`, was written by the cache: an
+/// entry must parse with its schema, name the key of its file name and pass its payload's
+/// checksum; a temporary (perhaps cut short by a kill) must be a regular file starting as
+/// every entry starts. A file of the user's that only follows the naming is neither.
+fn written_by_cache(p: &Path, kind: &CacheFile) -> bool {
+    let regular = std::fs::symlink_metadata(p).is_ok_and(|m| m.file_type().is_file());
+    let Some(bytes) = regular.then(|| crate::error::read_bytes(p).ok()).flatten() else {
+        return false;
+    };
+    match kind {
+        CacheFile::Temporary => bytes.starts_with(ENTRY_PREFIX.as_bytes()),
+        CacheFile::Entry => {
+            let key = p.file_stem().map(|k| k.to_string_lossy().into_owned());
+            serde_json::from_slice::<Entry>(&bytes).is_ok_and(|e| {
+                e.schema == SCHEMA
+                    && Some(&e.key) == key.as_ref()
+                    && sha256_hex(e.payload.as_bytes()) == e.sha256
+            })
+        }
+    }
+}
+
+/// Whether every file of folder `d` was written by the cache (and it holds no folder).
+fn only_cache_files(d: &Path) -> bool {
+    files_of(d)
+        .iter()
+        .all(|(p, k)| k.as_ref().is_some_and(|k| written_by_cache(p, k)))
+}
+
 /// Remove from the cache `dir` what no command can use any more (best effort): other
 /// builds' folders untouched for [`STALE_BUILD_DAYS`] days, entries and temporary files of
-/// the flat layout, and this build's temporary files older than an hour. Only what the
-/// cache names is removed (a build folder only when it holds nothing else), so a
-/// `--cache-dir` pointed at a folder of the user's own files deletes none of them.
+/// the flat layout, and this build's temporary files older than an hour. Only files the
+/// cache wrote are removed, by their content (an entry's checksum, a temporary's start;
+/// see [`written_by_cache`]), and a build folder only when it holds nothing else, so a
+/// `--cache-dir` pointed at a folder of the user's own files deletes none of them, even
+/// those named like the cache's.
 pub fn sweep(dir: &Path) {
     let day = std::time::Duration::from_secs(86_400);
     let hour = std::time::Duration::from_secs(3_600);
     let here = build_dir(dir);
     for (p, kind) in files_of(dir) {
         let name = p.file_name().map(|n| n.to_string_lossy().into_owned());
-        if p.is_dir() {
+        let is_dir = std::fs::symlink_metadata(&p).is_ok_and(|m| m.is_dir());
+        if is_dir {
             let build = name.is_some_and(|n| is_hex(&n, 16));
             let stale = p != here && build && older_than(&p, day * STALE_BUILD_DAYS as u32);
-            if stale && files_of(&p).iter().all(|(_, k)| k.is_some()) {
+            if stale && only_cache_files(&p) {
                 let _ = std::fs::remove_dir_all(&p);
             }
-        } else if kind.is_some() {
+        } else if kind.is_some_and(|k| written_by_cache(&p, &k)) {
             let _ = std::fs::remove_file(&p);
         }
     }
     for (p, kind) in files_of(&here) {
-        if kind == Some(CacheFile::Temporary) && older_than(&p, hour) {
+        let temporary = kind == Some(CacheFile::Temporary);
+        if temporary && older_than(&p, hour) && written_by_cache(&p, &CacheFile::Temporary) {
             let _ = std::fs::remove_file(&p);
         }
     }
@@ -197,16 +233,22 @@ pub fn read_entry(dir: &Path, key: &str) -> Option<String> {
         .then_some(e.payload)
 }
 
-/// Store `payload` under `key` in `dir` (best effort).
-pub fn write_entry(dir: &Path, key: &str, payload: String) {
-    static COUNTER: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+/// The text of the entry that stores `payload` under `key`: its schema, key, the payload's
+/// SHA-256 and the payload, as JSON.
+pub fn entry_text(key: &str, payload: String) -> Option<String> {
     let e = Entry {
         schema: SCHEMA.into(),
         key: key.into(),
         sha256: sha256_hex(payload.as_bytes()),
         payload,
     };
-    let Ok(text) = serde_json::to_string(&e) else {
+    serde_json::to_string(&e).ok()
+}
+
+/// Store `payload` under `key` in `dir` (best effort).
+pub fn write_entry(dir: &Path, key: &str, payload: String) {
+    static COUNTER: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let Some(text) = entry_text(key, payload) else {
         return;
     };
     let n = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);

@@ -105,6 +105,22 @@ pub fn find_columns(
 
 /// The error for a component that no column provides.
 pub fn missing_column(comp: usize, columns: &[String], path: &Path) -> Error {
+    if columns.is_empty() {
+        // A force report or transcript: blocks, not columns.
+        let block = if comp < 3 {
+            "a 'Forces - Direction Vector (x y z)' block"
+        } else {
+            "a 'Moments - Moment Center (x y z)' block"
+        };
+        return Error::format(
+            path,
+            None,
+            format!(
+                "no value for {}: expected {block} giving it, or batch.toml's `measured` leaving that component out (`measured = [\"X\", \"Y\"]` for drag and lift alone)",
+                COMPONENTS[comp]
+            ),
+        );
+    }
     column_error(
         &format!("no column for {}", COMPONENTS[comp]),
         columns,

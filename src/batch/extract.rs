@@ -118,6 +118,38 @@ fn windows(h: &mut Histories, need: [bool; 6], cfg: &BatchConfig, path: &Path) -
     })
 }
 
+/// The centre the run's moments are about, CFD coordinates, m: the one its files print (a
+/// force report's `Moment Center`), else `[moments] centre_m`, else the CFD origin. A force
+/// report whose moments print no centre is taken with `centre_m` only when `batch.toml`
+/// sets it (and says so in the notes), and refused otherwise: a report always prints one,
+/// and guessing the origin would move every moment by an unknown lever arm.
+fn moment_centre(
+    format: RunFormat,
+    printed: Option<[f64; 3]>,
+    has_moments: bool,
+    cfg: &BatchConfig,
+    path: &Path,
+    notes: &mut Vec<String>,
+) -> Result<[f64; 3]> {
+    if let Some(c) = printed {
+        return Ok(c);
+    }
+    if format == RunFormat::ForceReport && has_moments {
+        let Some(c) = cfg.moments.centre_m else {
+            return Err(Error::format(
+                path,
+                None,
+                "its Moments blocks print no 'Moment Center (x y z)' and batch.toml sets no [moments] centre_m: expected one of them (the moments cannot be moved to CO without it)",
+            ));
+        };
+        notes.push(format!(
+            "moment centre {c:?} m from batch.toml's [moments] centre_m: the report prints none"
+        ));
+        return Ok(c);
+    }
+    Ok(cfg.moments.centre_m.unwrap_or([0.0; 3]))
+}
+
 /// Read one run and reduce it to a sample.
 pub(super) fn extract(
     dir: &Path,
@@ -153,7 +185,8 @@ pub(super) fn extract(
     let status = status_of(&mut stats, &verdict, values, cfg, &segment, &mut notes);
     let u_raw: [f64; 6] = std::array::from_fn(|c| stats[c].map_or(0.0, |s| s.uncertainty));
     let p_raw: [f64; 6] = std::array::from_fn(|c| stats[c].map_or(0.0, |s| s.precision));
-    let centre_cfd = h.centre.or(cfg.moments.centre_m).unwrap_or([0.0; 3]);
+    let has_moments = stats[3..].iter().any(Option::is_some);
+    let centre_cfd = moment_centre(format, h.centre, has_moments, cfg, &path, &mut notes)?;
     let r_c = frame.point_to_body(CfdVec(centre_cfd));
     let body = to_body(raw, u_raw, r_c, frame, cfg, &path)?;
     let precision = to_body(raw, p_raw, r_c, frame, cfg, &path)?.1;

@@ -18,6 +18,7 @@
 
 use super::files::DirIndex;
 use super::frame::CfdAxis;
+pub use super::motion::Motion;
 use crate::error::{Error, Result};
 use hydrosim::frame::Direction;
 use std::collections::HashMap;
@@ -56,55 +57,6 @@ impl CaseKey {
             self.direction.symbol(),
             self.speed_ums as f64 / 1e6
         )
-    }
-}
-
-/// The combined motion of a run: drift, angle of attack and rotation rates (all 0 for a
-/// single-axis run).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Motion {
-    /// Drift angle beta, degrees (positive: moving to starboard through the water).
-    pub drift_deg: f64,
-    /// Angle of attack alpha, degrees (positive: moving down through the water).
-    pub attack_deg: f64,
-    /// Yaw rate r of a rotating reference frame, rad/s.
-    pub yaw_rate_rad_s: f64,
-    /// Pitch rate q of a rotating reference frame, rad/s.
-    pub pitch_rate_rad_s: f64,
-}
-
-impl Motion {
-    /// Whether anything beyond the single-axis inflow is set.
-    pub fn is_combined(&self) -> bool {
-        *self != Motion::default()
-    }
-    /// Body velocity `[u v w]` (m/s) at resultant speed `speed` (m/s) and rates `[p q r]`
-    /// (rad/s).
-    pub fn velocity(&self, speed: f64) -> ([f64; 3], [f64; 3]) {
-        let (b, a) = (self.drift_deg.to_radians(), self.attack_deg.to_radians());
-        (
-            [
-                speed * a.cos() * b.cos(),
-                speed * b.sin(),
-                speed * a.sin() * b.cos(),
-            ],
-            [0.0, self.pitch_rate_rad_s, self.yaw_rate_rad_s],
-        )
-    }
-    /// `drift 4 deg, yaw rate 0.2 rad/s` style description (empty for a single-axis run).
-    pub fn describe(&self) -> String {
-        let mut parts = Vec::new();
-        for (v, what, unit) in [
-            (self.drift_deg, "drift", "deg"),
-            (self.attack_deg, "angle of attack", "deg"),
-            (self.yaw_rate_rad_s, "yaw rate", "rad/s"),
-            (self.pitch_rate_rad_s, "pitch rate", "rad/s"),
-        ] {
-            if v != 0.0 {
-                parts.push(format!("{what} {v} {unit}"));
-            }
-        }
-        parts.join(", ")
     }
 }
 
@@ -317,6 +269,20 @@ fn header_columns(
             )
         })?;
     }
+    if let Some((k, h)) = headers
+        .iter()
+        .enumerate()
+        .find(|(k, h)| headers.iter().take(*k).any(|g| g == *h))
+    {
+        return Err(Error::format(
+            path,
+            Some(1),
+            format!(
+                "column '{h}' appears twice in the header (again as field {}): expected each column once",
+                k + 1
+            ),
+        ));
+    }
     let known = [&COLUMNS[..], &MOTION_COLUMNS, &["note", "notes"]].concat();
     if let Some(h) = headers.iter().find(|h| !known.contains(h)) {
         let optional = MOTION_COLUMNS.join(",");
@@ -443,7 +409,7 @@ fn motion_fields(
                 path,
                 Some(line),
                 format!(
-                    "{} must be within +-90 degrees (exclusive), found {}",
+                    "{} must be within +-90 degrees (exclusive), found {:?}",
                     MOTION_COLUMNS[k], v[k]
                 ),
             ));
@@ -453,7 +419,7 @@ fn motion_fields(
                 path,
                 Some(line),
                 format!(
-                    "{} must be within +-{MAX_RATE_RAD_S} rad/s (a rotating-arm run turns a body length in a second or more; degrees per second?), found {}",
+                    "{} must be within +-{MAX_RATE_RAD_S} rad/s (a rotating-arm run turns a body length in a second or more; degrees per second?), found {:?}",
                     MOTION_COLUMNS[k], v[k]
                 ),
             ));

@@ -16,6 +16,7 @@ pub mod frame;
 mod histories;
 mod judge;
 pub mod manifest;
+pub mod motion;
 mod sample;
 mod segment;
 pub mod table;

@@ -44,7 +44,7 @@ pub struct ExportArgs {
     pub scenario: Option<PathBuf>,
     /// The speed at which a drag law unlike the fitted one is matched to it (Stonefish's
     /// is cubic in the speed), m/s.
-    #[arg(long, default_value_t = 1.0, value_parser = super::values::positive)]
+    #[arg(long, default_value_t = 1.0, value_parser = super::values::matching_speed)]
     pub speed: f64,
     /// Ballast water in the tank, litres (within the robot's capacity): part of the mass.
     #[arg(long, default_value_t = 0.0, value_parser = super::values::non_negative)]

@@ -44,7 +44,6 @@ pub(super) fn buoyancy(a: &BuoyancyArgs) -> crate::Result<()> {
             ),
         ));
     }
-    let table = hydrosim::table::BuoyancyTable::compute_threads(&h, z, t, threads);
     let json = output.unwrap_or_else(|| {
         Layout::default().tables().join(format!(
             "buoyancy-{}{}.json",
@@ -53,6 +52,10 @@ pub(super) fn buoyancy(a: &BuoyancyArgs) -> crate::Result<()> {
         ))
     });
     let csv = json.with_extension("csv");
+    let mut outs = vec![json.as_path(), csv.as_path()];
+    outs.extend(stl_out);
+    crate::io::plan_outputs(&outs)?;
+    let table = hydrosim::table::BuoyancyTable::compute_threads(&h, z, t, threads);
     tables::write_table(&table, &json, Some(&csv))?;
     println!(
         "buoyancy table of {}: depth {}, pitch {}; {}",
@@ -159,10 +162,6 @@ pub(super) fn buoyancy_mesh(path: &Path, o: MeshTableOptions) -> crate::Result<(
             .map(|n| n.get())
             .unwrap_or(1)
     });
-    let t0 = std::time::Instant::now();
-    let table =
-        mesh::table::MeshTable::compute(&body.mesh, body.source.clone(), z, t, heel, threads);
-    let secs = t0.elapsed().as_secs_f64();
     let json = o.output.unwrap_or_else(|| {
         Layout::default().tables().join(format!(
             "buoyancy-{}{}.json",
@@ -170,6 +169,12 @@ pub(super) fn buoyancy_mesh(path: &Path, o: MeshTableOptions) -> crate::Result<(
             if o.report_grid { "-report-grid" } else { "" }
         ))
     });
+    let [a, b, c] = mesh::table::MeshTable::output_paths(&json);
+    crate::io::plan_outputs(&[&a, &b, &c])?;
+    let t0 = std::time::Instant::now();
+    let table =
+        mesh::table::MeshTable::compute(&body.mesh, body.source.clone(), z, t, heel, threads);
+    let secs = t0.elapsed().as_secs_f64();
     let upright = table.write(&json)?;
     let s = &body.summary;
     println!(
@@ -208,7 +213,23 @@ pub(super) fn crosscheck(a: &CrosscheckArgs) -> crate::Result<()> {
         volume_rel: a.tol_volume,
         position_m: a.tol_position,
     };
-    let (report, input) = match (cad, stl) {
+    // The outputs are known from the arguments: checked against each other and the inputs
+    // before any work (`-o cc.png` would be the plot's path too).
+    let Some(input) = cad.or(stl) else {
+        return Err(crate::Error::invalid(
+            ".",
+            None,
+            "give --cad FILE or --stl FILE (or both)",
+        ));
+    };
+    let out = output.unwrap_or_else(|| {
+        Layout::default()
+            .crosscheck()
+            .join(format!("{}.csv", stem(input)))
+    });
+    let png = out.with_extension("png");
+    crate::io::plan_outputs(&[&out, &png])?;
+    let report = match (cad, stl) {
         (Some(c), Some(s)) => {
             if let Some(h) = hull {
                 return Err(crate::Error::invalid(
@@ -218,40 +239,20 @@ pub(super) fn crosscheck(a: &CrosscheckArgs) -> crate::Result<()> {
                 ));
             }
             let body = super::mesh_check::load_mesh(s)?;
-            (
-                crosscheck::against_cad(crosscheck::Computed::Mesh(&body), c, tol)?,
-                c,
-            )
+            crosscheck::against_cad(crosscheck::Computed::Mesh(&body), c, tol)?
         }
         (Some(c), None) => {
             let h = tables::read_hull(hull)?;
-            (
-                crosscheck::against_cad(crosscheck::Computed::Quadrature(&h), c, tol)?,
-                c,
-            )
+            crosscheck::against_cad(crosscheck::Computed::Quadrature(&h), c, tol)?
         }
-        (None, Some(s)) => {
+        // Without --cad the input is the mesh.
+        (None, _) => {
             let h = tables::read_hull(hull)?;
-            (
-                crosscheck::against_mesh(&h, &super::mesh_check::load_mesh(s)?, tol),
-                s,
-            )
-        }
-        (None, None) => {
-            return Err(crate::Error::invalid(
-                ".",
-                None,
-                "give --cad FILE or --stl FILE (or both)",
-            ));
+            crosscheck::against_mesh(&h, &super::mesh_check::load_mesh(input)?, tol)
         }
     };
-    let out = output.unwrap_or_else(|| {
-        Layout::default()
-            .crosscheck()
-            .join(format!("{}.csv", stem(input)))
-    });
     crate::io::write_atomic(&out, report.csv().as_bytes())?;
-    crate::report::buoyancy_plots::crosscheck(&report, &out.with_extension("png"))?;
+    crate::report::buoyancy_plots::crosscheck(&report, &png)?;
     println!("{}", report.summary());
     for p in report.failures() {
         println!(
@@ -407,10 +408,10 @@ pub struct EquilibriumArgs {
     #[arg(long, default_value_t = 17.5, value_parser = values::positive)]
     pub mass: f64,
     /// Centre of gravity, body x, m.
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true, value_parser = values::finite)]
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true, value_parser = values::body_offset)]
     pub cog_x: f64,
     /// Centre of gravity, body z (down), m.
-    #[arg(long, default_value_t = 0.02, allow_hyphen_values = true, value_parser = values::finite)]
+    #[arg(long, default_value_t = 0.02, allow_hyphen_values = true, value_parser = values::body_offset)]
     pub cog_z: f64,
     /// Water density, kg/m^3.
     #[arg(long, default_value_t = 1025.0, value_parser = values::density)]

@@ -133,9 +133,27 @@ fn ingest(dir: &Path, out: &Path, allow_partial: bool) -> crate::Result<Batch> {
     Ok(b)
 }
 
-fn fit(b: &Batch, coef: &Path, report_dir: &Path, plots: Option<&Path>) -> crate::Result<()> {
+fn fit(b: &Batch, coef: &Path, report: &Path, plots: Option<&Path>) -> crate::Result<()> {
     let (file, sum) = crate::fit::cache::fit_cached(b)?;
-    write_fit(b, &file, &sum, coef, report_dir, plots)
+    write_fit(b, &file, &sum, coef, report, plots)
+}
+
+/// Where a fit's report goes: `fit-report.md` in `--report-dir`; beside an explicit output
+/// file, named after it (`x.json` -> `x-fit-report.md`, so that two fits into one folder
+/// keep both reports); else `fit-report.md` in `default_dir` (`reports/<batch>`).
+pub(super) fn report_path(
+    report_dir: Option<&Path>,
+    output: Option<&Path>,
+    default_dir: PathBuf,
+) -> PathBuf {
+    match (report_dir, output) {
+        (Some(d), _) => d.join("fit-report.md"),
+        (None, Some(o)) => {
+            let stem = o.file_stem().map_or("fit".into(), |s| s.to_string_lossy());
+            o.with_file_name(format!("{stem}-fit-report.md"))
+        }
+        (None, None) => default_dir.join("fit-report.md"),
+    }
 }
 
 /// Write a fitted file, its fit report and (with `plots`) its plots, and print the summary.
@@ -144,7 +162,7 @@ pub(super) fn write_fit(
     file: &hydrosim::coefficients::CoefficientFile,
     sum: &crate::fit::FitSummary,
     coef: &Path,
-    report_dir: &Path,
+    report: &Path,
     plots: Option<&Path>,
 ) -> crate::Result<()> {
     let mut notes = Vec::new();
@@ -165,9 +183,8 @@ pub(super) fn write_fit(
         b.config.fit.rudder_turns_bow,
     ));
     let md = crate::fit::report::markdown(file, &notes);
-    let report = report_dir.join("fit-report.md");
     crate::fit::write_coefficients(file, coef)?;
-    crate::io::write_atomic(&report, md.as_bytes())?;
+    crate::io::write_atomic(report, md.as_bytes())?;
     let c = crate::fit::report::poor_counts(file);
     let fits: usize = file.sets.iter().map(|s| s.stats.len()).sum();
     println!(
@@ -215,7 +232,12 @@ fn run_all(batch: &Path, layout: &Layout, scenarios: &Path) -> crate::Result<()>
     let dir = layout.batch_reports(batch);
     let b = ingest(batch, &dir.join("samples.csv"), false)?;
     let coef = layout.coefficient_file(batch);
-    fit(&b, &coef, &dir, Some(&dir.join("plots")))?;
+    fit(
+        &b,
+        &coef,
+        &dir.join("fit-report.md"),
+        Some(&dir.join("plots")),
+    )?;
     // A realistic campaign next to the example: made, ingested and fitted, so that
     // every run shows the pipeline on data unlike the example's, combined-motion runs and
     // their manoeuvring derivatives included.
@@ -234,7 +256,7 @@ fn run_all(batch: &Path, layout: &Layout, scenarios: &Path) -> crate::Result<()>
     fit(
         &rb,
         &real.join("coefficients.json"),
-        &real,
+        &real.join("fit-report.md"),
         Some(&real.join("plots")),
     )?;
     // The default buoyancy table, its plots, and the shipped mesh of the default hull.
@@ -415,18 +437,15 @@ impl FitArgs {
     /// `reports/<batch>`.
     pub fn run(self) -> crate::Result<()> {
         let layout = Layout::default();
-        let dir = match (&self.report_dir, &self.output) {
-            (Some(d), _) => d.clone(),
-            (None, Some(o)) => o
-                .parent()
-                .map(Path::to_path_buf)
-                .unwrap_or_else(|| PathBuf::from(".")),
-            (None, None) => layout.batch_reports(&self.batch_dir),
-        };
+        let report = report_path(
+            self.report_dir.as_deref(),
+            self.output.as_deref(),
+            layout.batch_reports(&self.batch_dir),
+        );
         let coef = self
             .output
             .unwrap_or_else(|| layout.coefficient_file(&self.batch_dir));
         let b = batch::load_with(&self.batch_dir, self.allow_partial)?;
-        fit(&b, &coef, &dir, self.plots.as_deref())
+        fit(&b, &coef, &report, self.plots.as_deref())
     }
 }

@@ -55,14 +55,11 @@ impl RefitArgs {
             .output
             .clone()
             .unwrap_or_else(|| layout.coefficient_file(&self.new_batch));
-        let report_dir = match (&self.report_dir, &self.output) {
-            (Some(d), _) => d.clone(),
-            (None, Some(o)) => o
-                .parent()
-                .map(|p| p.to_path_buf())
-                .unwrap_or_else(|| PathBuf::from(".")),
-            (None, None) => layout.batch_reports(&self.new_batch),
-        };
+        let report = super::pipeline::report_path(
+            self.report_dir.as_deref(),
+            self.output.as_deref(),
+            layout.batch_reports(&self.new_batch),
+        );
         let opts = RefitOptions {
             replace: self.replace.map(|r| match r {
                 ReplaceArg::Never => ReplacePolicy::Never,
@@ -76,7 +73,7 @@ impl RefitArgs {
             &r.file,
             &r.summary,
             &coef,
-            &report_dir,
+            &report,
             self.plots.as_deref(),
         )?;
         if let Some(rec) = &r.file.provenance.refit {

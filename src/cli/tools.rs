@@ -22,16 +22,17 @@ pub(super) struct RunFigures {
 
 pub(super) fn simulate(scenario: &Path, output: Option<PathBuf>) -> crate::Result<RunFigures> {
     let (s, m) = crate::simulate::load(scenario)?;
-    let t0 = std::time::Instant::now();
-    let tr = crate::simulate::run(scenario, &s, &m)?;
-    let wall = t0.elapsed().as_secs_f64();
     let out = output.unwrap_or_else(|| {
         Layout::default()
             .sim()
             .join(format!("{}.csv", file_name_of(&s.name)))
     });
-    crate::io::write_atomic(&out, crate::simulate::csv(&tr).as_bytes())?;
     let png = out.with_extension("png");
+    crate::io::plan_outputs(&[&out, &png])?;
+    let t0 = std::time::Instant::now();
+    let tr = crate::simulate::run(scenario, &s, &m)?;
+    let wall = t0.elapsed().as_secs_f64();
+    crate::io::write_atomic(&out, crate::simulate::csv(&tr).as_bytes())?;
     crate::report::sim_plots::figure(&tr, &format!("{}: {}", s.name, s.description), &png)?;
     let last = tr
         .rows
@@ -283,22 +284,30 @@ fn parse_added_mass_method(s: &str) -> Result<AddedMassMethod, String> {
     }
 }
 
-/// `--panels` of `added-mass`: 16 to 4000.
+/// `--panels` of `added-mass`: [`hydrosim::panel::MIN_PANELS`] to
+/// [`hydrosim::panel::MAX_PANELS`].
 fn parse_panels(s: &str) -> Result<usize, String> {
+    use hydrosim::panel::{MAX_PANELS, MIN_PANELS};
     match s.parse::<usize>() {
-        Ok(n) if (16..=4000).contains(&n) => Ok(n),
+        Ok(n) if (MIN_PANELS..=MAX_PANELS).contains(&n) => Ok(n),
         _ => Err(format!(
-            "expected a whole number from 16 to 4000, found '{s}'"
+            "expected a whole number from {MIN_PANELS} to {MAX_PANELS}, found '{s}'"
         )),
     }
 }
 
-/// `--noise-scale`: a finite factor >= 0.
+/// `--noise-scale`: a factor from 0 to 1000 of the campaign's realistic noise (beyond it
+/// the noise is larger than any force it would hide).
 fn parse_noise_scale(s: &str) -> Result<f64, String> {
-    let v: f64 = s.parse().map_err(|e| format!("{e}"))?;
-    if v.is_finite() && v >= 0.0 {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|e| format!("{e}: expected a number, found '{s}'"))?;
+    if (0.0..=1000.0).contains(&v) {
         Ok(v)
     } else {
-        Err(format!("expected a finite factor >= 0, found {v}"))
+        Err(format!(
+            "expected a factor from 0 to 1000 of the realistic noise, found {v:?}"
+        ))
     }
 }

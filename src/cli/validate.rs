@@ -18,17 +18,18 @@ pub struct ValidateArgs {
     /// Seed of the Monte Carlo.
     #[arg(long, default_value_t = 2026)]
     pub seed: u64,
-    /// Draws before the first convergence check (at least 2).
-    #[arg(long, default_value_t = 200)]
+    /// Draws before the first convergence check (2 to 5,000; each draw flies every standard
+    /// manoeuvre, 0.4 to 0.9 s on 2 cores).
+    #[arg(long, default_value_t = 200, value_parser = super::values::draws)]
     pub draws: usize,
-    /// The most draws.
-    #[arg(long, default_value_t = 800)]
+    /// The most draws (at least `--draws`, at most 5,000).
+    #[arg(long, default_value_t = 800, value_parser = super::values::draws)]
     pub max_draws: usize,
     /// The result to rank candidate CFD runs for.
     #[arg(long, default_value = "tactical-diameter", value_parser = parse_target)]
     pub target: crate::validate::results::Quantity,
-    /// Threads (default: the cores).
-    #[arg(long)]
+    /// Threads (default: the cores), 1 to 1024.
+    #[arg(long, value_parser = super::values::threads)]
     pub threads: Option<usize>,
 }
 
@@ -44,14 +45,24 @@ fn parse_target(s: &str) -> Result<crate::validate::results::Quantity, String> {
 impl ValidateArgs {
     /// Run it: the page and plots in `output`; exit 1 when a check fails.
     pub fn run(self) -> crate::Result<()> {
+        if self.max_draws < self.draws {
+            return Err(crate::error::Error::invalid(
+                "--max-draws",
+                None,
+                format!(
+                    "--max-draws {} is below --draws {}: the most draws must be at least the first batch",
+                    self.max_draws, self.draws
+                ),
+            ));
+        }
         let mut mc = crate::validate::montecarlo::Settings {
             seed: self.seed,
-            min_draws: self.draws.max(2),
-            max_draws: self.max_draws.max(self.draws.max(2)),
+            min_draws: self.draws,
+            max_draws: self.max_draws,
             ..crate::validate::montecarlo::Settings::default()
         };
         if let Some(t) = self.threads {
-            mc.threads = t.max(1);
+            mc.threads = t;
         }
         let v = crate::validate::validate(&crate::validate::Options {
             coefficients: self.coefficients,

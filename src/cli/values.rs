@@ -18,7 +18,7 @@ pub fn finite(s: &str) -> Result<f64, String> {
 pub fn positive(s: &str) -> Result<f64, String> {
     match finite(s)? {
         v if v > 0.0 => Ok(v),
-        v => Err(format!("expected a finite number above 0, found {v}")),
+        v => Err(format!("expected a finite number above 0, found {v:?}")),
     }
 }
 
@@ -26,7 +26,9 @@ pub fn positive(s: &str) -> Result<f64, String> {
 pub fn non_negative(s: &str) -> Result<f64, String> {
     match finite(s)? {
         v if v >= 0.0 => Ok(v),
-        v => Err(format!("expected a finite number of at least 0, found {v}")),
+        v => Err(format!(
+            "expected a finite number of at least 0, found {v:?}"
+        )),
     }
 }
 
@@ -34,7 +36,7 @@ pub fn non_negative(s: &str) -> Result<f64, String> {
 pub fn probability(s: &str) -> Result<f64, String> {
     match finite(s)? {
         v if v > 0.0 && v < 1.0 => Ok(v),
-        v => Err(format!("expected a number between 0 and 1, found {v}")),
+        v => Err(format!("expected a number between 0 and 1, found {v:?}")),
     }
 }
 
@@ -43,7 +45,7 @@ pub fn density(s: &str) -> Result<f64, String> {
     match finite(s)? {
         v if (500.0..=2000.0).contains(&v) => Ok(v),
         v => Err(format!(
-            "expected a water density from 500 to 2000 kg/m^3 (fresh 1000, sea 1025), found {v}"
+            "expected a water density from 500 to 2000 kg/m^3 (fresh 1000, sea 1025), found {v:?}"
         )),
     }
 }
@@ -54,6 +56,52 @@ pub fn threads(s: &str) -> Result<usize, String> {
         Ok(n) if (1..=1024).contains(&n) => Ok(n),
         _ => Err(format!(
             "expected a whole number of threads from 1 to 1024, found '{s}'"
+        )),
+    }
+}
+
+/// A whole number from `lo` to `hi`, the message saying what it counts and why the cap.
+fn whole_in(s: &str, lo: usize, hi: usize, what: &str) -> Result<usize, String> {
+    match s.trim().parse::<usize>() {
+        Ok(n) if (lo..=hi).contains(&n) => Ok(n),
+        _ => Err(format!(
+            "expected a whole number of {what} from {lo} to {hi}, found '{s}'"
+        )),
+    }
+}
+
+/// The most Monte Carlo draws `validate` takes: each draw flies every standard manoeuvre
+/// once, 0.4 to 0.9 s on 2 cores (40 draws took 35 s beside another job), so the cap is
+/// about an hour.
+pub const MAX_DRAWS: usize = 5_000;
+
+/// A Monte Carlo draw count: 2 (a spread needs two) to [`MAX_DRAWS`].
+pub fn draws(s: &str) -> Result<usize, String> {
+    whole_in(
+        s,
+        2,
+        MAX_DRAWS,
+        "draws (each flies every standard manoeuvre, 0.4 to 0.9 s on 2 cores)",
+    )
+}
+
+/// A speed at which a drag law is matched, m/s: 0.01 to 50 (below, a quadratic term matched
+/// to a cubic one grows without bound; above, no robot of this kind moves).
+pub fn matching_speed(s: &str) -> Result<f64, String> {
+    match finite(s)? {
+        v if (0.01..=50.0).contains(&v) => Ok(v),
+        v => Err(format!(
+            "expected a speed from 0.01 to 50 m/s (the drag laws are matched at it), found {v:?}"
+        )),
+    }
+}
+
+/// A position on the body, m from CO: within 500 m, the reach of any hull hydrofit takes.
+pub fn body_offset(s: &str) -> Result<f64, String> {
+    match finite(s)? {
+        v if v.abs() <= 500.0 => Ok(v),
+        v => Err(format!(
+            "expected a position within 500 m of CO (hulls reach no further), found {v:?}"
         )),
     }
 }

@@ -43,6 +43,14 @@ pub fn markdown(d: &Diff, old: &str, new: &str) -> String {
         d.alpha,
         d.terms.len()
     );
+    let [ra, rb] = d.density_kg_m3;
+    if ra != rb {
+        let _ = writeln!(
+            s,
+            "**Density differs**: {ra} kg/m^3 in {old}, {rb} kg/m^3 in {new}. Terms are compared as written, not rescaled: the density alone changes every force and moment by {:+.2} %.\n",
+            100.0 * (rb / ra - 1.0)
+        );
+    }
     if !flagged.is_empty() {
         s.push_str("## Changed\n\n");
         s.push_str(HEADER);

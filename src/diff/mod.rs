@@ -105,6 +105,7 @@ pub fn compare(a: &CoefficientFile, b: &CoefficientFile, alpha: f64) -> Diff {
         alpha,
         noise_model,
         added_mass: added_mass_change(a, b),
+        density_kg_m3: [a.density_kg_m3, b.density_kg_m3],
     }
 }
 

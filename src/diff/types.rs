@@ -95,6 +95,9 @@ pub struct Diff {
     /// Largest change of an added-mass entry relative to the largest diagonal entry of the
     /// first file's matrix, and the entry (row, column).
     pub added_mass: (f64, usize, usize),
+    /// The water density of the first and the second file, kg/m^3: terms compare as written,
+    /// so a difference here changes every force by its ratio.
+    pub density_kg_m3: [f64; 2],
 }
 
 impl Diff {

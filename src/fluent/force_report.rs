@@ -289,6 +289,61 @@ fn malformed_title(lines: &[&str], i: usize, path: &Path) -> Result<()> {
     Ok(())
 }
 
+/// The farthest a `Moment Center` may be from the CFD origin, m: the reach of any hull
+/// hydrofit takes (`hydrosim::hull::MAX_REACH_M`, which this module may not import).
+pub const MAX_CENTRE_M: f64 = 500.0;
+
+/// Refuse a `Moment Center` beyond [`MAX_CENTRE_M`] of the CFD origin: no hull reaches that
+/// far, so the numbers are in other units (`(-600 0 0)`: millimetres).
+fn check_centre(centre: Option<[f64; 3]>, path: &Path, line: usize) -> Result<()> {
+    let reach = MAX_CENTRE_M;
+    match centre {
+        Some(c) if c.iter().any(|x| x.abs() > reach) => Err(Error::invalid(
+            path,
+            Some(line),
+            format!(
+                "Moment Center ({} {} {}): expected a point within {reach} m of the CFD origin, in metres (no hull reaches further: millimetres?)",
+                c[0], c[1], c[2]
+            ),
+        )),
+        _ => Ok(()),
+    }
+}
+
+/// A block's zone rows (name and values) and its `Net` row.
+type ZoneRows = (Vec<(String, ZoneValues)>, ZoneValues);
+
+/// The zone rows of a block from line index `from` to its `Net` row, and the index of the
+/// line after it.
+fn zone_rows(
+    lines: &[&str],
+    from: usize,
+    title_ln: usize,
+    path: &Path,
+) -> Result<(ZoneRows, usize)> {
+    let mut zones = Vec::new();
+    let mut j = from;
+    loop {
+        let Some((k, row)) = next_nonblank(lines, j) else {
+            return Err(Error::format(
+                path,
+                Some(lines.len()),
+                format!("the block at line {title_ln} ends before its 'Net' row"),
+            ));
+        };
+        j = k + 1;
+        if row.starts_with("---") {
+            continue;
+        }
+        let (name, rest) = row.split_once(char::is_whitespace).unwrap_or((row, ""));
+        let vals = parse_row(rest, path, k + 1)?;
+        if name == "Net" {
+            return Ok(((zones, vals), j));
+        }
+        zones.push((name.to_string(), vals));
+    }
+}
+
 /// Parse every force and moment block of a report or transcript.
 pub fn parse(text: &str, path: &Path) -> Result<ForceReport> {
     let lines: Vec<&str> = text.lines().collect();
@@ -307,6 +362,7 @@ pub fn parse(text: &str, path: &Path) -> Result<ForceReport> {
             continue;
         };
         let title_ln = i + 1;
+        check_centre(centre, path, title_ln)?;
         let Some((g, group)) =
             next_nonblank(&lines, i + 1).filter(|(_, g)| g.starts_with(word(kind)))
         else {
@@ -328,27 +384,7 @@ pub fn parse(text: &str, path: &Path) -> Result<ForceReport> {
                 format!("expected the 'Zone' header line of the block at line {title_ln}"),
             ));
         }
-        let mut zones = Vec::new();
-        let mut j = z + 1;
-        let net = loop {
-            let Some((k, row)) = next_nonblank(&lines, j) else {
-                return Err(Error::format(
-                    path,
-                    Some(lines.len()),
-                    format!("the block at line {title_ln} ends before its 'Net' row"),
-                ));
-            };
-            j = k + 1;
-            if row.starts_with("---") {
-                continue;
-            }
-            let (name, rest) = row.split_once(char::is_whitespace).unwrap_or((row, ""));
-            let vals = parse_row(rest, path, k + 1)?;
-            if name == "Net" {
-                break vals;
-            }
-            zones.push((name.to_string(), vals));
-        };
+        let ((zones, net), j) = zone_rows(&lines, z + 1, title_ln, path)?;
         blocks.push(ForceBlock {
             kind,
             line: title_ln,

@@ -139,9 +139,17 @@ struct Header {
 impl Header {
     /// What the data rows are.
     fn spec(&self) -> RowSpec {
+        let time_field = if self.time_index {
+            Some(0)
+        } else {
+            self.names
+                .iter()
+                .position(|n| n.eq_ignore_ascii_case("flow-time"))
+        };
         RowSpec {
             names: self.names.clone(),
             time_index: self.time_index,
+            time_field,
         }
     }
 

@@ -17,7 +17,14 @@ pub struct RowSpec {
     pub names: Vec<String>,
     /// The index is the flow time, s.
     pub time_index: bool,
+    /// The field (0-based, the index being field 0) that holds the flow time, s: the index
+    /// itself for a time index, a `flow-time` column otherwise, if any.
+    pub time_field: Option<usize>,
 }
+
+/// The latest flow time a row may carry, s: about 32 years, far beyond any CFD run; a larger
+/// time is a corrupt print, and its square would overflow the trend's sums.
+pub const MAX_FLOW_TIME_S: f64 = 1e9;
 
 /// The parsed rows: keys (strictly increasing), columns (`values[c][r]`), the line of a
 /// dropped truncated last row and how many rows a later row with the same index replaced.
@@ -139,6 +146,9 @@ impl<'a> RowParser<'a> {
             self.defer_short(ln, count);
             return Ok(());
         }
+        if let Some(t) = self.spec.time_field {
+            self.check_time(ln, self.row[t])?;
+        }
         let key = row_key(self.row[0], first, self.spec, self.path, ln)?;
         self.keys.push(key);
         let skip = usize::from(!self.spec.time_index);
@@ -146,6 +156,20 @@ impl<'a> RowParser<'a> {
             c.push(*v);
         }
         Ok(())
+    }
+
+    /// A flow time must be a time of a run: finite, not negative, at most
+    /// [`MAX_FLOW_TIME_S`].
+    fn check_time(&self, ln: usize, t: f64) -> Result<()> {
+        if (0.0..=MAX_FLOW_TIME_S).contains(&t) {
+            return Ok(());
+        }
+        let name = &self.spec.names[self.spec.time_field.unwrap_or(0)];
+        Err(Error::format(
+            self.path,
+            Some(ln),
+            format!("expected a {name} from 0 to {MAX_FLOW_TIME_S:e} s, found {t:?}"),
+        ))
     }
 
     /// The error of a row with more fields than columns.

@@ -102,6 +102,7 @@ fn inputs(b: &Batch, root: &str, name: &str) -> Vec<Input> {
 /// `previous`.
 pub fn refit(new_dir: &Path, previous: &Path, opts: &RefitOptions) -> Result<Refit> {
     let prev = crate::simulate::read_coefficients(previous)?;
+    previous::check_has_points(&prev, previous)?;
     let bytes = crate::error::read_bytes(previous)?;
     // A new batch is usually a few cases: the grid is the union's, not the batch's.
     let mut b = batch::load_with(new_dir, true)?;

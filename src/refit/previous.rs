@@ -151,6 +151,39 @@ fn sample_of(
     }
 }
 
+/// Refuse a previous file with a fitted set that records no points (files before version 2
+/// kept only coefficients): a refit fits every previous point again, so such a set would be
+/// lost from the output without a word.
+pub fn check_has_points(prev: &CoefficientFile, path: &Path) -> crate::error::Result<()> {
+    let bare: Vec<String> = prev
+        .sets
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| s.source == SetSource::Cfd && s.points.is_empty())
+        .map(|(k, s)| {
+            format!(
+                "$.sets[{k}] (rudder {} deg, {}{})",
+                s.set.rudder_deg,
+                s.set.axis.name(),
+                s.set.direction.symbol()
+            )
+        })
+        .collect();
+    if bare.is_empty() {
+        return Ok(());
+    }
+    Err(crate::error::Error::invalid(
+        path,
+        None,
+        format!(
+            "{} fitted set(s) record no points ({}{}): a refit fits the previous points again, and these sets would be lost; fit the batches together instead (one folder holding both manifests' runs)",
+            bare.len(),
+            bare[..bare.len().min(3)].join(", "),
+            if bare.len() > 3 { ", ..." } else { "" }
+        ),
+    ))
+}
+
 /// Every point of `prev` (read from `path`) as a sample: the sets' points (borrowed sets
 /// have none) and the manoeuvring section's, in the file's order.
 pub fn samples(

@@ -37,7 +37,7 @@ impl Png {
         register_font();
         crate::io::check_output(target)?;
         let parent = target.parent().unwrap_or(Path::new("."));
-        std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
+        crate::io::create_folder(parent)?;
         Ok(Png {
             target: target.to_path_buf(),
             tmp: crate::io::temporary(target, ".png"),

@@ -37,6 +37,14 @@ use std::f64::consts::PI;
 /// value at four times as many panels in every term, and Lamb's spheroids within 0.1 %.
 pub const DEFAULT_PANELS: usize = 400;
 
+/// The fewest meridian panels the method accepts.
+pub const MIN_PANELS: usize = 16;
+
+/// The most meridian panels the method accepts: 4,000 panels and their half take about 45 s
+/// and 0.5 GB on 2 cores (the dense influence matrices grow as the square of the count, so
+/// 100,000 would need 80 GB); the default is already within 0.02 % of four times as many.
+pub const MAX_PANELS: usize = 4000;
+
 /// Why the panel method could not give an added mass.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PanelError {
@@ -46,6 +54,9 @@ pub enum PanelError {
     /// Fewer panels than the method needs.
     #[error("at least 16 panels are needed, {0} were asked for")]
     TooFewPanels(usize),
+    /// More panels than [`MAX_PANELS`], whose dense matrices would not fit in memory.
+    #[error("at most {MAX_PANELS} panels are accepted (about 45 s and 0.5 GB; the matrices grow as the square), {0} were asked for")]
+    TooManyPanels(usize),
     /// The influence matrix could not be factorised.
     #[error("the {mode} influence matrix is singular: {source}")]
     Singular {
@@ -83,12 +94,19 @@ pub struct PanelAddedMass {
     pub error: [[f64; 6]; 6],
 }
 
+/// A panel count within [`MIN_PANELS`]..=[`MAX_PANELS`].
+pub fn check_panels(panels: usize) -> Result<(), PanelError> {
+    match panels {
+        n if n < MIN_PANELS => Err(PanelError::TooFewPanels(n)),
+        n if n > MAX_PANELS => Err(PanelError::TooManyPanels(n)),
+        _ => Ok(()),
+    }
+}
+
 /// Added mass of `hull` in fluid of `density` (kg/m^3) at about `panels` meridian panels and
 /// at half as many.
 pub fn added_mass(hull: &Hull, density: f64, panels: usize) -> Result<PanelAddedMass, PanelError> {
-    if panels < 16 {
-        return Err(PanelError::TooFewPanels(panels));
-    }
+    check_panels(panels)?;
     let fine = solve(hull, density, panels)?;
     let coarse = solve(hull, density, panels / 2)?;
     let error = std::array::from_fn(|i| {
@@ -266,6 +284,7 @@ fn times(a: &[f64], x: &[f64]) -> Vec<f64> {
 
 /// Solve both problems at about `panels` panels.
 pub fn solve(hull: &Hull, density: f64, panels: usize) -> Result<PanelSolution, PanelError> {
+    check_panels(panels.max(MIN_PANELS))?;
     let mesh = mesh::panels(hull, panels);
     if mesh.is_empty() {
         return Err(PanelError::NoSurface);

@@ -316,7 +316,12 @@ fn an_event_value_that_is_missing_not_finite_or_out_of_range_is_refused_with_its
         ("action = \"thrust\"\nvalue = nan\n", "finite"),
         ("action = \"thrust\"\nvalue = inf\n", "finite"),
         ("action = \"heading\"\n", "needs a value in degrees"),
-        ("action = \"depth\"\nvalue = -2.0\n", "depth value >= 0"),
+        ("action = \"depth\"\nvalue = -2.0\n", "from 0 to 11000 m"),
+        ("action = \"depth\"\nvalue = 2e4\n", "from 0 to 11000 m"),
+        (
+            "action = \"heading\"\nvalue = 1e300\n",
+            "within +-360 degrees",
+        ),
         ("action = \"pitch\"\nvalue = 95.0\n", "within +-90"),
         ("action = \"zigzag\"\nvalue = 0.0\n", "not 0"),
         (

@@ -287,15 +287,12 @@ impl BatchConfig {
         let bad = |m: String| Err(Error::invalid(path, None, m));
         if !(self.density_kg_m3.is_finite() && (500.0..=2000.0).contains(&self.density_kg_m3)) {
             return bad(format!(
-                "density_kg_m3 must be a water density from 500 to 2000 kg/m^3 (fresh water 1000, sea water 1025), found {}",
+                "density_kg_m3 must be a water density from 500 to 2000 kg/m^3 (fresh water 1000, sea water 1025), found {:?}",
                 self.density_kg_m3
             ));
         }
-        if !(16..=4000).contains(&self.added_mass.panels) {
-            return bad(format!(
-                "added_mass.panels must be 16 to 4000 (the command line's cap: 4000 panels and their half take about 45 s and 0.5 GB; more only costs), found {}",
-                self.added_mass.panels
-            ));
+        if let Err(m) = self.added_mass.settings().check() {
+            return bad(m);
         }
         self.frame_map(path)?;
         for (key, v) in [
@@ -303,35 +300,39 @@ impl BatchConfig {
             ("moments.centre_m", self.moments.centre_m),
         ] {
             let Some(v) = v else { continue };
-            if v.iter().any(|x| !(x.is_finite() && x.abs() <= 1000.0)) {
+            // One reach for batch.toml's points and a force report's Moment Center.
+            const _: () =
+                assert!(crate::fluent::force_report::MAX_CENTRE_M == hydrosim::hull::MAX_REACH_M);
+            let reach = hydrosim::hull::MAX_REACH_M;
+            if v.iter().any(|x| !(x.is_finite() && x.abs() <= reach)) {
                 return bad(format!(
-                    "{key} must be a point within 1000 m of the CFD origin, in metres, found {v:?}"
+                    "{key} must be a point within {reach} m of the CFD origin, in metres (no hull reaches further: millimetres?), found {v:?}"
                 ));
             }
         }
         let c = &self.convergence;
         if !(c.window_fraction > 0.0 && c.window_fraction <= 1.0) {
             return bad(format!(
-                "convergence.window_fraction must be in (0, 1], found {}",
+                "convergence.window_fraction must be in (0, 1], found {:?}",
                 c.window_fraction
             ));
         }
         if !(c.tolerance.is_finite() && c.tolerance > 0.0) {
             return bad(format!(
-                "convergence.tolerance must be positive, found {}",
+                "convergence.tolerance must be positive, found {:?}",
                 c.tolerance
             ));
         }
         if !(c.max_uncertainty.is_finite() && c.max_uncertainty >= c.tolerance) {
             return bad(format!(
-                "convergence.max_uncertainty must be at least the tolerance ({}), found {}",
+                "convergence.max_uncertainty must be at least the tolerance ({:?}), found {:?}",
                 c.tolerance, c.max_uncertainty
             ));
         }
         validate_fit(&self.fit, path)?;
         if !(c.trend_alpha > 0.0 && c.trend_alpha < 1.0) {
             return bad(format!(
-                "convergence.trend_alpha must be in (0, 1), found {}",
+                "convergence.trend_alpha must be in (0, 1), found {:?}",
                 c.trend_alpha
             ));
         }
@@ -436,31 +437,54 @@ impl BatchConfig {
 }
 
 /// The `[fit]` settings' domains.
+/// The most points `[fit] min_points` may ask for: a series of more speeds than that is no
+/// CFD campaign, and a larger value would leave every set unfitted.
+pub const MAX_MIN_POINTS: usize = 1000;
+
 fn validate_fit(f: &crate::fit::config::FitConfig, path: &Path) -> Result<()> {
     let bad = |m: String| Err(Error::invalid(path, None, m));
-    if !(f.outlier_alpha > 0.0
-        && f.outlier_alpha < 1.0
-        && f.noise_alpha > 0.0
-        && f.noise_alpha < 1.0
-        && f.consistency_alpha > 0.0
-        && f.consistency_alpha < 1.0)
-        || f.min_points < 3
-        || f.outlier_min_deviation.is_nan()
-        || f.outlier_min_deviation < 0.0
+    for (key, a) in [
+        ("fit.outlier_alpha", f.outlier_alpha),
+        ("fit.noise_alpha", f.noise_alpha),
+        ("fit.consistency_alpha", f.consistency_alpha),
+    ] {
+        if !(a > 0.0 && a < 1.0) {
+            return bad(format!(
+                "{key} must be a significance level in (0, 1), found {a:?}"
+            ));
+        }
+    }
+    if !(3..=MAX_MIN_POINTS).contains(&f.min_points) {
+        return bad(format!(
+            "fit.min_points must be 3 to {MAX_MIN_POINTS} (a linear + quadratic fit needs 3; more than a campaign's speeds leaves every set unfitted), found {}",
+            f.min_points
+        ));
+    }
+    let d = f.outlier_min_deviation;
+    if !(d.is_finite() && d >= 0.0) {
+        return bad(format!(
+            "fit.outlier_min_deviation must be a finite number >= 0, found {d:?}"
+        ));
+    }
+    if let Some(z) = f
+        .zero
+        .iter()
+        .find(|z| z.component.index() == z.axis.index())
     {
-        return bad(
-            "fit: alphas must be in (0, 1), min_points at least 3, outlier_min_deviation >= 0"
-                .into(),
-        );
+        return bad(format!(
+            "fit.zero: '{}' is the diagonal damping of the {} sets, which they exist to fit: expected off-diagonal terms only (such as \"K:u\")",
+            String::from(*z),
+            z.axis.name()
+        ));
     }
     let (rate, width) = (f.outlier_rate, f.outlier_width);
     if !(rate > 0.0 && rate < 0.5 && width > 1.0 && width < 1e6) {
-        return bad(format!("fit: outlier_rate must be in (0, 0.5) and outlier_width in (1, 1e6), found {rate} and {width}"));
+        return bad(format!("fit.outlier_rate must be in (0, 0.5) and fit.outlier_width in (1, 1e6), found {rate:?} and {width:?}"));
     }
     if let Some(l) = f.prime_length_m {
         if !(l.is_finite() && l > 0.0 && l <= 1000.0) {
             return bad(format!(
-                "fit.prime_length_m must be a length in metres in (0, 1000], found {l}"
+                "fit.prime_length_m must be a length in metres in (0, 1000], found {l:?}"
             ));
         }
     }

@@ -169,15 +169,26 @@ impl MeshTable {
         s
     }
 
+    /// The files [`MeshTable::write`] puts beside `json`: the JSON, its CSV and the
+    /// zero-heel table `<stem>-upright.json`.
+    pub fn output_paths(json: &Path) -> [std::path::PathBuf; 3] {
+        [
+            json.to_path_buf(),
+            json.with_extension("csv"),
+            json.with_file_name(format!(
+                "{}-upright.json",
+                json.file_stem().unwrap_or_default().to_string_lossy()
+            )),
+        ]
+    }
+
     /// Write the table as JSON and CSV, and the zero-heel slice as a simulator table
-    /// (`<stem>-upright.json`) when the heel axis holds 0; all atomically. Returns the
+    /// (`<stem>-upright.json`) when the heel axis holds 0 (the paths of
+    /// [`MeshTable::output_paths`]); all atomically. Returns the
     /// simulator table's path.
     pub fn write(&self, json: &Path) -> Result<Option<std::path::PathBuf>> {
         let upright = self.upright_table();
-        let up_path = json.with_file_name(format!(
-            "{}-upright.json",
-            json.file_stem().unwrap_or_default().to_string_lossy()
-        ));
+        let [_, _, up_path] = Self::output_paths(json);
         // Everything is serialised before anything is written.
         let main = to_json(self, json)?;
         let up = upright.as_ref().map(|u| to_json(u, json)).transpose()?;
