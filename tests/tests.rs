@@ -18,6 +18,7 @@ mod props;
 mod readers;
 mod refit;
 mod robust;
+mod rudder;
 mod steps;
 mod tables;
 mod validate;

@@ -68,6 +68,55 @@ pub struct DragModel {
     pub cross_flow_cp_x: f64,
     /// Linear damping on u, v, w: `[X_u, Y_v, Z_w]`, N s/m (negative).
     pub linear: [f64; 3],
+    /// How the rudder's force follows its angle (default the report's linear law).
+    #[serde(skip_serializing_if = "RudderLaw::is_linear")]
+    pub rudder_law: RudderLaw,
+}
+
+/// How the rudder's force in a surge run follows the rudder angle `delta` (radians), with
+/// `l = 1/2 rho A_R C_Ldelta` (N s^2/m^2; times the astern factor astern) and `u|u|`.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(tag = "law", rename_all = "lowercase", deny_unknown_fields)]
+pub enum RudderLaw {
+    /// The report's surface model: `Y_R = -l delta`, `X_R = -l delta^2`, acting at the
+    /// rudder position (`K = -z_R Y_R`, `M = z_R X_R`, `N = x_R Y_R`).
+    #[default]
+    Linear,
+    /// The MMG standard method (Yasukawa & Yoshimura 2015, J Mar Sci Technol 20:37-52), with
+    /// `C_Ldelta` as its lift-gradient coefficient `f_alpha` and no propeller: the normal
+    /// force `F_N = l sin(delta)`, `X_R = -(1 - t_R) F_N sin(delta)`,
+    /// `Y_R = -(1 + a_H) F_N cos(delta)`, `N_R = -(x_R + a_H x_H) F_N cos(delta)`; the
+    /// rudder's height gives `K_R = -z_R Y_R` and `M_R = z_R X_R`.
+    Mmg {
+        /// Thrust-deduction factor of the rudder's drag, `t_R`.
+        t_r: f64,
+        /// Rudder force increase factor `a_H` (the hull's share of the side force).
+        a_h: f64,
+        /// Body x of the hull's induced side force `x_H`, m.
+        x_h_m: f64,
+    },
+}
+
+impl RudderLaw {
+    /// The report's law (serialised only when another is chosen).
+    pub fn is_linear(&self) -> bool {
+        matches!(self, RudderLaw::Linear)
+    }
+
+    /// The force and moment coefficients `[X Y Z K M N]` on `u|u|` of a rudder at `delta`
+    /// (radians) with lift coefficient `l` (N s^2/m^2) placed at `r` (body frame, m).
+    pub fn surge_coefficients(&self, delta: f64, l: f64, r: [f64; 3]) -> [f64; 6] {
+        match *self {
+            RudderLaw::Linear => with_moment([-l * delta * delta, -l * delta, 0.0], r),
+            RudderLaw::Mmg { t_r, a_h, x_h_m } => {
+                let f_n = l * delta.sin();
+                let x = -(1.0 - t_r) * f_n * delta.sin();
+                let y = -(1.0 + a_h) * f_n * delta.cos();
+                let n = -(r[0] + a_h * x_h_m) * f_n * delta.cos() - r[1] * x;
+                [x, y, 0.0, -r[2] * y, r[2] * x, n]
+            }
+        }
+    }
 }
 
 impl Default for DragModel {
@@ -93,6 +142,7 @@ impl Default for DragModel {
             heave_down_factor: 1.0,
             cross_flow_cp_x: 0.0,
             linear: [0.0; 3],
+            rudder_law: RudderLaw::Linear,
         }
     }
 }
@@ -167,13 +217,10 @@ impl DragModel {
                 quad[0] = q_axial;
                 lin[0] = self.linear[0];
                 // Rudder lift and induced drag act at the rudder.
-                let rudder_force = [-lift * rudder * rudder, -lift * rudder, 0.0];
-                let m = cross(r_rud, rudder_force);
-                quad[0] += rudder_force[0];
-                quad[1] += rudder_force[1];
-                quad[3] += m[0];
-                quad[4] += m[1];
-                quad[5] += m[2];
+                quad = add(
+                    quad,
+                    self.rudder_law.surge_coefficients(rudder, lift, r_rud),
+                );
             }
             VelocityAxis::V => {
                 let q_hull = -half_rho * self.cd_cross * self.cross_area();
@@ -256,6 +303,51 @@ mod tests {
         assert!((tau[1] - y_r).abs() < 1e-12);
         assert!((tau[5] - m.rudder_position[0] * y_r).abs() < 1e-12);
         assert!((tau[3] + m.rudder_position[2] * y_r).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_mmg_rudder_law_follows_its_formulas() {
+        let (t_r, a_h, x_h_m) = (0.3, 0.2, -0.45);
+        let m = DragModel {
+            rudder_law: RudderLaw::Mmg { t_r, a_h, x_h_m },
+            ..DragModel::default()
+        };
+        let (delta, u) = ((-10.0_f64).to_radians(), 1.3);
+        let tau = m.force(delta, [u, 0.0, 0.0]);
+        let rudder_free = m.force(0.0, [u, 0.0, 0.0]);
+        // Yasukawa & Yoshimura (2015), eqs. for X_R, Y_R, N_R, by hand.
+        let f_n = 0.5 * 1025.0 * m.rudder_area() * m.rudder_cl_delta * u * u * delta.sin();
+        let x_r = m.rudder_position[0];
+        let expect = [
+            -(1.0 - t_r) * f_n * delta.sin(),
+            -(1.0 + a_h) * f_n * delta.cos(),
+            0.0,
+            m.rudder_position[2] * (1.0 + a_h) * f_n * delta.cos(),
+            -m.rudder_position[2] * (1.0 - t_r) * f_n * delta.sin(),
+            -(x_r + a_h * x_h_m) * f_n * delta.cos(),
+        ];
+        for i in 0..6 {
+            let got = tau[i] - rudder_free[i];
+            assert!(
+                (got - expect[i]).abs() < 1e-12,
+                "component {i}: {got} vs {}",
+                expect[i]
+            );
+        }
+        // Without interaction it is the linear law to third order in delta.
+        let plain = DragModel {
+            rudder_law: RudderLaw::Mmg {
+                t_r: 0.0,
+                a_h: 0.0,
+                x_h_m: 0.0,
+            },
+            ..DragModel::default()
+        };
+        let small = 0.01;
+        let a = plain.force(small, [1.0, 0.0, 0.0]);
+        let lin = DragModel::default().force(small, [1.0, 0.0, 0.0]);
+        assert!((a[1] - lin[1]).abs() < 1e-4 * lin[1].abs());
+        assert!((a[5] - lin[5]).abs() < 1e-4 * lin[5].abs());
     }
 }
 

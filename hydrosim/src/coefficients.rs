@@ -21,6 +21,7 @@ pub mod manoeuvring;
 pub mod origin;
 pub mod prime;
 pub mod rudder_index;
+pub mod rudder_model;
 pub mod rudder_sign;
 pub mod terms;
 
@@ -42,7 +43,8 @@ pub const SCHEMA: &str = "hydrofit.coefficients";
 /// combined-motion runs, [`manoeuvring::Manoeuvring`]): a reader that ignored it would count
 /// the lift twice or not at all, so the version moves. Versions 1 to 3 read unchanged.
 /// Within version 4, optional additions a reader may ignore: each point's `precision` and
-/// `origin`, each input's `batch`, and `provenance.refit` (written by `hydrofit refit`).
+/// `origin`, each input's `batch`, `provenance.refit` (written by `hydrofit refit`) and
+/// `rudder` (the rudder model fitted from the surge runs).
 pub const VERSION: u32 = 4;
 /// The oldest schema version read.
 pub const MIN_VERSION: u32 = 1;
@@ -326,6 +328,11 @@ pub struct CoefficientFile {
     /// has none: the simulator then uses the analytic lift of `crate::lift`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub manoeuvring: Option<Manoeuvring>,
+    /// The rudder's part of the surge runs, fitted in the MMG form per direction
+    /// ([`rudder_model::RudderFit`]; an optional addition to version 4: the simulator reads
+    /// the damping sets, which hold the rudder already, so a reader may ignore it).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub rudder: Vec<rudder_model::RudderFit>,
     /// Provenance.
     pub provenance: Provenance,
 }

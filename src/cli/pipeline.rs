@@ -199,6 +199,9 @@ pub(super) fn write_fit(
     if let Some(m) = &file.manoeuvring {
         println!("{}", crate::fit::manoeuvring::report::summary(m));
     }
+    if let Some(r) = crate::fit::rudder::report::summary(&file.rudder) {
+        println!("{r}");
+    }
     for n in &notes {
         println!("  {n}");
     }

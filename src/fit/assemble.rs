@@ -110,6 +110,7 @@ pub fn fit_batch_then(
             .filter(|c| !batch.is_measured(*c))
             .collect(),
         manoeuvring: None,
+        rudder: Vec::new(),
         provenance: Provenance {
             tool: format!("hydrofit {}", env!("CARGO_PKG_VERSION")),
             batch: batch_name(batch),
@@ -120,6 +121,7 @@ pub fn fit_batch_then(
     };
     adjust(&mut file);
     file.manoeuvring = fit_manoeuvring(batch, &file, &mut summary.excluded);
+    file.rudder = super::rudder::fit_rudder(&file, &batch.config.rudder);
     Ok((file, summary))
 }
 

@@ -15,6 +15,7 @@
 //! - [`batch`]: grouping by set, every series of every set, direction borrowing;
 //! - [`manoeuvring`]: the combined-motion runs into manoeuvring derivatives, the engine's
 //!   generalised least squares against the single-axis prediction;
+//! - [`rudder`]: the rudder model (MMG form) fitted from the surge sets' points;
 //! - [`assemble`]: the coefficient file with its analytic parts and provenance;
 //! - [`report`]: the Markdown fit report. The t, F and chi-square distributions are in
 //!   [`crate::stats`].
@@ -27,6 +28,7 @@ pub mod estimate;
 pub mod manoeuvring;
 pub mod noise;
 pub mod report;
+pub mod rudder;
 pub mod series;
 
 pub use assemble::{fit_batch, write_coefficients};

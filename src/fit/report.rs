@@ -163,6 +163,7 @@ pub fn markdown(f: &CoefficientFile, notes: &[String]) -> String {
     if let Some(m) = &f.manoeuvring {
         s.push_str(&super::manoeuvring::report::markdown_section(m));
     }
+    s.push_str(&super::rudder::report::markdown_section(&f.rudder));
     s.push_str(&fits_table(f));
     s.push_str(&borrowed_section(f));
     s

@@ -126,8 +126,45 @@ impl CoefficientFile {
                 ));
             }
         }
+        for (i, r) in self.rudder.iter().enumerate() {
+            check_rudder(i, r)?;
+        }
         Ok(())
     }
+}
+
+/// One direction's rudder model: a usable planform, bounded coefficients and standard
+/// errors of at least 0.
+fn check_rudder(i: usize, r: &super::rudder_model::RudderFit) -> Result<(), Problem> {
+    r.geometry
+        .check()
+        .map_err(|m| (format!("$.rudder[{i}].geometry"), m))?;
+    for (k, t) in r.terms.iter().enumerate() {
+        let key = |f: &str| format!("$.rudder[{i}].terms[{k}].{f}");
+        bounded(key("coefficient"), t.coefficient, "coefficient", false)?;
+        bounded(key("std_error"), t.std_error, "standard error", true)?;
+    }
+    let products = [
+        ("c_y_m2", r.c_y_m2),
+        ("c_x_m2", r.c_x_m2),
+        ("lever_m", r.lever_m),
+        ("height_m", r.height_m),
+        ("one_plus_a_h", r.one_plus_a_h),
+        ("one_minus_t_r", r.one_minus_t_r),
+    ];
+    for (name, e) in products {
+        if let Some(e) = e {
+            let key = format!("$.rudder[{i}].{name}");
+            bounded(format!("{key}.value"), e.value, "value", false)?;
+            bounded(
+                format!("{key}.std_error"),
+                e.std_error,
+                "standard error",
+                true,
+            )?;
+        }
+    }
+    Ok(())
 }
 
 /// The largest magnitude of any coefficient, standard error or point value a file may hold:

@@ -67,6 +67,8 @@ pub struct BatchConfig {
     pub added_mass: AddedMassConfig,
     /// How `hydrofit refit` treats this batch's repeats of a previous file's cases.
     pub refit: RefitConfig,
+    /// The rudder's planform, for the factors of the rudder model the runs cannot give.
+    pub rudder: hydrosim::coefficients::rudder_model::RudderGeometry,
 }
 
 impl Default for BatchConfig {
@@ -84,6 +86,7 @@ impl Default for BatchConfig {
             measured: ForceComponent::ALL.to_vec(),
             added_mass: AddedMassConfig::default(),
             refit: RefitConfig::default(),
+            rudder: Default::default(),
         }
     }
 }
@@ -292,6 +295,9 @@ impl BatchConfig {
             ));
         }
         if let Err(m) = self.added_mass.settings().check() {
+            return bad(m);
+        }
+        if let Err(m) = self.rudder.check() {
             return bad(m);
         }
         self.frame_map(path)?;
