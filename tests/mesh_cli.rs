@@ -379,3 +379,77 @@ fn a_real_hole_is_still_refused() {
         .to_string();
     assert!(err.contains("no other facet shares"), "{err}");
 }
+
+/// A ship-size mesh with the defaults: DTMB 5415 (142 m waterline; README of
+/// `tests/fixtures/dtmb5415-stl`) gets a depth grid that fits it (0.2 m over its 305.6 m
+/// of partly wet depths, where the robot's 1 mm made 2.8e7 poses and was refused), and a
+/// grid given by the options reproduces the independent clipping at the design draught
+/// (the file is z up: heel 180 degrees turns it into the body frame, z down).
+#[test]
+fn a_ship_mesh_gets_a_grid_that_fits_it_and_its_design_draught_displacement() {
+    let dir = tempfile::tempdir().unwrap();
+    let stl = crate::root().join("tests/fixtures/dtmb5415-stl/dtmb5415.stl");
+    let out = dir.path().join("dtmb.json");
+    let o = buoyancy_stl(&stl, &out, &[]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success(),
+        "{text}{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(
+        text.contains("depth -152.8 to 152.8 m (1529), pitch -90 to 90 deg (181)"),
+        "{text}"
+    );
+    let at = dir.path().join("at.json");
+    let grid = [
+        "--depth-m",
+        "6.15",
+        "6.25",
+        "0.1",
+        "--pitch-deg",
+        "0",
+        "1",
+        "1",
+        "--heel-deg",
+        "180",
+        "180",
+        "1",
+    ];
+    let o = buoyancy_stl(&stl, &at, &grid);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let csv = std::fs::read_to_string(at.with_extension("csv")).unwrap();
+    let row: Vec<f64> = csv
+        .lines()
+        .find(|l| l.starts_with("6.15,0,180,"))
+        .unwrap_or_else(|| panic!("no design-draught row in {csv}"))
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    // The independent clipping script's 8,386.4651 m^3 (fixture README), within 0.05 %.
+    assert!((row[3] - 8386.4651).abs() < 5e-4 * 8386.4651, "{row:?}");
+    assert_eq!(csv.lines().count(), 1 + 2 * 2, "heel 180 180 is one heel");
+}
+
+/// A grid past the cap is refused naming the option and a grid that fits under it.
+#[test]
+fn a_grid_past_the_cap_names_the_option_and_the_grid_that_fits() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = hydrofit(&[
+        "buoyancy",
+        "--depth-m",
+        "-0.6",
+        "0.6",
+        "0.00001",
+        "-o",
+        dir.path().join("t.json").to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("120001 depths x 181 pitches"), "{err}");
+    assert!(
+        err.contains("--depth-m -0.6 0.6 0.00002 (60001 depths)"),
+        "{err}"
+    );
+    assert!(!dir.path().join("t.json").exists());
+}

@@ -3,14 +3,10 @@
 
 use super::layout::{file_name_of, Layout};
 use super::values;
+use crate::tables::grid::{self, AxisUse, GridOptions};
 use crate::tables::{self, crosscheck, mesh};
 use hydrosim::hydrostatics::Displacement;
 use std::path::{Path, PathBuf};
-
-/// The most poses a mesh table may have (depths x pitches x heels): a mesh table at this cap
-/// takes about 45 s on two cores and peaks at 4.7 GB (the poses, their JSON and CSV),
-/// measured; a hull table (three numbers a pose) has the same cap, about 16 s and 1.9 GB.
-const MAX_MESH_POSES: f64 = 1.5e7;
 
 fn stem(p: &Path) -> String {
     p.file_stem()
@@ -23,27 +19,16 @@ pub(super) fn buoyancy(a: &BuoyancyArgs) -> crate::Result<()> {
     let (hull, output, report_grid) = (a.hull.as_deref(), a.output.clone(), a.report_grid);
     let (plots, stl_out) = (a.plots.as_deref(), a.write_stl.as_deref());
     let h = tables::read_hull(hull)?;
-    let (z, t) = if report_grid {
-        tables::report_axes()
-    } else {
-        tables::default_axes(&h)
-    };
+    let input = hull.unwrap_or(Path::new("the report's cylinder"));
+    let (z, t) = table_axes(a, input, || tables::default_axes(&h))?;
     let threads = a.threads.unwrap_or_else(|| {
         std::thread::available_parallelism()
             .map(|n| n.get())
             .unwrap_or(1)
     });
-    let poses = z.n as f64 * t.n as f64;
-    if poses > MAX_MESH_POSES {
-        return Err(crate::Error::invalid(
-            hull.unwrap_or(Path::new("hull")),
-            None,
-            format!(
-                "the table has {} depths x {} pitches = {poses:.3e} poses, beyond the cap of {MAX_MESH_POSES:.1e} (at the cap about 16 s and 1.9 GB at peak): the hull reaches {:.1} m from CO (in millimetres? scale by 0.001)",
-                z.n, t.n, h.bounding_radius()
-            ),
-        ));
-    }
+    let cost = "at the cap about 16 s and 1.9 GB at peak";
+    grid::check_poses(&z, &t, 1, GridOptions::DepthPitch, cost)
+        .map_err(|m| crate::Error::invalid(input, None, m))?;
     let json = output.unwrap_or_else(|| {
         Layout::default().tables().join(format!(
             "buoyancy-{}{}.json",
@@ -93,76 +78,62 @@ fn plots_of(table: &hydrosim::table::BuoyancyTable, p: &Path) -> crate::Result<(
     Ok(())
 }
 
-/// What `hydrofit buoyancy --stl` was asked for besides the mesh.
-pub(super) struct MeshTableOptions {
-    /// Output JSON.
-    pub output: Option<PathBuf>,
-    /// The report's grid instead of the default.
-    pub report_grid: bool,
-    /// Heel axis: start, end, step (degrees).
-    pub heel_deg: Option<Vec<f64>>,
-    /// Threads (default: all cores).
-    pub threads: Option<usize>,
-    /// Plot folder.
-    pub plots: Option<PathBuf>,
+/// The depth and pitch axes of a table: the report's grid, the user's `--depth-m` and
+/// `--pitch-deg` (each in place of the default's axis), or the default that fits the body.
+fn table_axes(
+    a: &BuoyancyArgs,
+    input: &Path,
+    default: impl FnOnce() -> (hydrosim::table::GridAxis, hydrosim::table::GridAxis),
+) -> crate::Result<(hydrosim::table::GridAxis, hydrosim::table::GridAxis)> {
+    if a.report_grid {
+        return Ok(tables::report_axes());
+    }
+    let (mut z, mut t) = default();
+    let bad = |m: String| crate::Error::invalid(input, None, m);
+    if let Some(v) = &a.depth_m {
+        z = grid::user_axis("depth-m", v, "m", 1e5, AxisUse::Interpolated).map_err(bad)?;
+    }
+    if let Some(v) = &a.pitch_deg {
+        t = grid::user_axis("pitch-deg", v, "degrees", 180.0, AxisUse::Interpolated)
+            .map_err(bad)?;
+    }
+    Ok((z, t))
 }
 
-/// The heel axis of a mesh table from `--heel-deg START END STEP` (upright when absent),
-/// refused past [`MAX_MESH_POSES`] with `depth_pitch` depth-and-pitch poses per heel.
-fn heel_axis(
-    heel_deg: Option<&[f64]>,
-    path: &Path,
-    depth_pitch: usize,
-) -> crate::Result<hydrosim::table::GridAxis> {
-    let heel = match heel_deg {
-        None => mesh::table::upright(),
-        Some(&[a, b, step]) if step > 0.0 && b >= a && a.is_finite() && b.is_finite() => {
-            hydrosim::table::GridAxis::new(a, b, step)
-        }
-        Some(v) => {
-            return Err(crate::Error::invalid(
-                path,
-                None,
-                format!(
-                "--heel-deg: expected START END STEP with STEP > 0 and END >= START, found {v:?}"
-            ),
-            ))
-        }
-    };
-    let poses = depth_pitch as f64 * heel.n as f64;
-    if poses > MAX_MESH_POSES {
-        return Err(crate::Error::invalid(
-            path,
-            None,
-            format!(
-                "the table has {} depths x pitches and {} heels = {poses:.3e} poses, beyond the cap of {MAX_MESH_POSES:.1e} (at the cap about 45 s and 4.7 GB at peak): use a coarser --heel-deg step",
-                depth_pitch, heel.n
-            ),
-        ));
+/// The heel axis of a mesh table from `--heel-deg START END STEP` (upright when absent).
+fn heel_axis(heel_deg: Option<&[f64]>, path: &Path) -> crate::Result<hydrosim::table::GridAxis> {
+    match heel_deg {
+        None => Ok(mesh::table::upright()),
+        Some(v) => grid::user_axis("heel-deg", v, "degrees", 180.0, AxisUse::Listed)
+            .map_err(|m| crate::Error::invalid(path, None, m)),
     }
-    Ok(heel)
 }
 
 /// `hydrofit buoyancy --stl`: check the mesh, sweep the table, write it (and the upright
 /// slice for the simulator).
-pub(super) fn buoyancy_mesh(path: &Path, o: MeshTableOptions) -> crate::Result<()> {
+pub(super) fn buoyancy_mesh(path: &Path, o: &BuoyancyArgs) -> crate::Result<()> {
     let body = super::mesh_check::load_mesh(path)?;
-    let (z, t) = if o.report_grid {
-        tables::report_axes()
-    } else {
-        let rb = (body.bounding_radius() * 1000.0).ceil() / 1000.0;
+    let (z, t) = table_axes(o, path, || {
         (
-            hydrosim::table::GridAxis::new(-rb, rb, 0.001),
-            hydrosim::table::GridAxis::new(-90.0, 90.0, 1.0),
+            grid::fitted_depth_axis(body.bounding_radius()),
+            grid::default_pitch_axis(),
         )
-    };
-    let heel = heel_axis(o.heel_deg.as_deref(), path, z.n * t.n)?;
+    })?;
+    let heel = heel_axis(o.heel_deg.as_deref(), path)?;
+    grid::check_poses(
+        &z,
+        &t,
+        heel.n,
+        GridOptions::DepthPitchHeel,
+        "at the cap about 45 s and 4.7 GB at peak",
+    )
+    .map_err(|m| crate::Error::invalid(path, None, m))?;
     let threads = o.threads.unwrap_or_else(|| {
         std::thread::available_parallelism()
             .map(|n| n.get())
             .unwrap_or(1)
     });
-    let json = o.output.unwrap_or_else(|| {
+    let json = o.output.clone().unwrap_or_else(|| {
         Layout::default().tables().join(format!(
             "buoyancy-{}{}.json",
             stem(path),
@@ -324,6 +295,14 @@ pub struct BuoyancyArgs {
     /// Heel axis for a mesh: start, end and step in degrees (default: heel 0 only).
     #[arg(long, num_args = 3, value_names = ["START", "END", "STEP"], allow_hyphen_values = true, requires = "stl")]
     pub heel_deg: Option<Vec<f64>>,
+    /// Depth axis of CO below the surface: start, end and step in m (default: fully
+    /// emerged to fully submerged at a step giving at least 1000 intervals, 1 mm for the
+    /// report's robot).
+    #[arg(long, num_args = 3, value_names = ["START", "END", "STEP"], allow_hyphen_values = true, conflicts_with = "report_grid")]
+    pub depth_m: Option<Vec<f64>>,
+    /// Pitch axis: start, end and step in degrees (default -90 to 90 at 1).
+    #[arg(long, num_args = 3, value_names = ["START", "END", "STEP"], allow_hyphen_values = true, conflicts_with = "report_grid")]
+    pub pitch_deg: Option<Vec<f64>>,
     /// Threads for the table, hull or mesh (default: all cores; the numbers do not depend
     /// on it).
     #[arg(long, value_parser = super::values::threads)]
@@ -348,16 +327,7 @@ impl BuoyancyArgs {
     /// The table of a mesh (`--stl`) or of a hull.
     pub fn run(self) -> crate::Result<()> {
         match &self.stl {
-            Some(mesh) => buoyancy_mesh(
-                mesh,
-                MeshTableOptions {
-                    output: self.output.clone(),
-                    report_grid: self.report_grid,
-                    heel_deg: self.heel_deg.clone(),
-                    threads: self.threads,
-                    plots: self.plots.clone(),
-                },
-            ),
+            Some(mesh) => buoyancy_mesh(mesh, &self),
             None => buoyancy(&self),
         }
     }

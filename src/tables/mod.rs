@@ -4,6 +4,7 @@
 
 pub mod crosscheck;
 mod geometry;
+pub mod grid;
 pub mod mesh;
 pub mod stl;
 
@@ -35,13 +36,13 @@ pub fn read_hull(path: Option<&Path>) -> Result<Hull> {
     }
 }
 
-/// The default grid: depth from fully emerged to fully submerged at every attitude (the
-/// hull's bounding radius, rounded out to whole mm) at 1 mm, pitch -90 to 90 degrees at 1.
+/// The default grid of a hull: depth from fully emerged to fully submerged at every
+/// attitude at a step that fits its size ([`grid::fitted_depth_axis`]: 1 mm for the
+/// report's robot), pitch -90 to 90 degrees at 1.
 pub fn default_axes(hull: &Hull) -> (GridAxis, GridAxis) {
-    let rb = (hull.bounding_radius() * 1000.0).ceil() / 1000.0;
     (
-        GridAxis::new(-rb, rb, 0.001),
-        GridAxis::new(-90.0, 90.0, 1.0),
+        grid::fitted_depth_axis(hull.bounding_radius()),
+        grid::default_pitch_axis(),
     )
 }
 
