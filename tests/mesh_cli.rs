@@ -453,3 +453,130 @@ fn a_grid_past_the_cap_names_the_option_and_the_grid_that_fits() {
     );
     assert!(!dir.path().join("t.json").exists());
 }
+
+/// The value of particular `name` in `hydrofit hydrostatics`' output.
+fn particular(out: &str, name: &str) -> f64 {
+    out.lines()
+        .find_map(|l| {
+            let mut w = l.split_whitespace();
+            (w.next() == Some(name)).then(|| w.next().unwrap().parse().unwrap())
+        })
+        .unwrap_or_else(|| panic!("no {name} in {out}"))
+}
+
+/// DTMB 5415 at the SIMMAN 2008 design draught: the particulars against the published
+/// values (the tolerances of NavalToolbox/navaltoolbox-lib's own test of this file,
+/// `rust/tests/dtmb_validation.rs` at 49dbab6, with C_M's 0.05 tightened to 0.02) and
+/// against the independent clipping of the fixture README; the displacement found back.
+#[test]
+fn the_dtmb_5415_particulars_match_the_published_ones() {
+    let stl = crate::root().join("tests/fixtures/dtmb5415-stl/dtmb5415.stl");
+    let stl = stl.to_str().unwrap();
+    let common = [
+        "hydrostatics",
+        "--stl",
+        stl,
+        "--z-up",
+        "--baseline-m",
+        "0",
+        "--kg",
+        "7.555",
+    ];
+    let o = hydrofit(&[&common[..], &["--draught", "6.15"]].concat());
+    let out = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(
+        o.status.success(),
+        "{out}{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    // (name, published, tolerance): SIMMAN 2008, bare hull at T = 6.15 m.
+    let published = [
+        ("L_wl", 142.18, 0.1),
+        ("B_wl", 19.06, 0.01),
+        ("V", 8424.0, 80.0),
+        ("C_B", 0.506, 0.02),
+        ("C_M", 0.816, 0.02),
+        ("S", 2972.6, 20.0),
+        ("GM_T", 1.95, 0.02),
+    ];
+    for (name, value, tol) in published {
+        let got = particular(&out, name);
+        eprintln!(
+            "DTMB 5415 {name}: {got} (published {value}, {:+.4})",
+            got - value
+        );
+        assert!((got - value).abs() <= tol, "{name}: {got} against {value}");
+    }
+    // The independent clipping (no hydrofit code): 8,386.4651 m^3, B 3.6630 m above base.
+    assert!((particular(&out, "V") - 8386.4651).abs() < 1e-3);
+    assert!((particular(&out, "KB") - 3.6630).abs() < 1e-3);
+    let delta_kg = 1000.0 * particular(&out, "Delta");
+    let o = hydrofit(&[&common[..], &["--displacement", &delta_kg.to_string()]].concat());
+    let again = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(o.status.success(), "{again}");
+    assert!((particular(&again, "T") - 6.15).abs() < 1e-5, "{again}");
+}
+
+/// The report's cylinder floating at a draught: a circular section's metacentre is its
+/// centre, so KB + BM_T is the radius whatever the draught, and the volume is the length
+/// times the circular segment's area (closed forms).
+#[test]
+fn the_robots_cylinder_has_its_closed_form_particulars() {
+    let (r, l, t, kg) = (0.06875f64, 1.2, 0.1, 0.05);
+    let o = hydrofit(&[
+        "hydrostatics",
+        "--draught",
+        "0.1",
+        "--kg",
+        "0.05",
+        "--density",
+        "1000",
+    ]);
+    let out = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(
+        o.status.success(),
+        "{out}{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let segment = r * r * ((r - t) / r).acos() - (r - t) * (2.0 * r * t - t * t).sqrt();
+    let close = |name: &str, expect: f64, rel: f64| {
+        let got = particular(&out, name);
+        assert!(
+            (got - expect).abs() <= rel * expect.abs(),
+            "{name}: {got} against {expect}"
+        );
+    };
+    close("V", l * segment, 1e-5);
+    close("GM_T", r - kg, 1e-3);
+    close("B_wl", 2.0 * (2.0 * r * t - t * t).sqrt(), 1e-5);
+    close("L_wl", l, 1e-9);
+    close("A_WP", l * 2.0 * (2.0 * r * t - t * t).sqrt(), 1e-5);
+    close(
+        "C_M",
+        segment / (2.0 * (2.0 * r * t - t * t).sqrt() * t),
+        1e-5,
+    );
+    // The curves: six draughts, the fifth the one above, volume rising with draught.
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("curves.csv");
+    let args = [
+        "hydrostatics",
+        "--curves",
+        "0.02:0.12:6",
+        "--density",
+        "1000",
+        "-o",
+    ];
+    let o = hydrofit(&[&args[..], &[csv.to_str().unwrap()]].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let v: Vec<f64> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(v.len(), 6);
+    assert!(v.windows(2).all(|w| w[1] > w[0]), "{v:?}");
+    // Printed to 7 significant digits.
+    assert!((v[4] - particular(&out, "V")).abs() < 1e-6 * v[4], "{v:?}");
+}

@@ -46,6 +46,11 @@ impl Layout {
         self.reports.join("tables")
     }
 
+    /// `reports/hydrostatics`: hydrostatic curves.
+    pub fn hydrostatics(&self) -> PathBuf {
+        self.reports.join("hydrostatics")
+    }
+
     /// `reports/crosscheck`.
     pub fn crosscheck(&self) -> PathBuf {
         self.reports.join("crosscheck")

@@ -8,6 +8,7 @@ mod export;
 mod hydrostatics;
 mod layout;
 mod mesh_check;
+mod particulars;
 mod pipeline;
 mod refit;
 mod tools;
@@ -19,6 +20,7 @@ pub use export::{ExportArgs, TargetArg};
 pub use hydrostatics::{BuoyancyArgs, CrosscheckArgs, EquilibriumArgs};
 pub use layout::Layout;
 pub use mesh_check::MeshCheckArgs;
+pub use particulars::HydrostaticsArgs;
 pub use pipeline::{run_table, summary, FitArgs, IngestArgs, RunArgs, REALISTIC_SEED};
 pub use refit::{RefitArgs, ReplaceArg};
 pub use tools::{AddedMassArgs, ManoeuvresArgs, SimulateArgs, SynthArgs};
@@ -70,6 +72,10 @@ pub enum Command {
     /// Floating equilibrium (depth of CO and trim) for a mass and centre of gravity, of a
     /// hull by quadrature or of a closed STL mesh by clipping.
     Equilibrium(EquilibriumArgs),
+    /// Hydrostatic particulars of a hull or a closed STL mesh at a draught or a
+    /// displacement (waterline length and beam, wetted surface, C_B, C_M, LCB, KB, waterplane
+    /// area, LCF, BM_T, BM_L, TPC; GM_T, GM_L and MCT for a KG), and curves against draught.
+    Hydrostatics(HydrostaticsArgs),
     /// Check a CAD export (STL) as the mesh commands load it: vertices welded within a
     /// tolerance relative to its size, slivers and repeated facets dropped, crossings
     /// accepted when their effect on the enclosed volume is below 0.1 % of it; the report.
@@ -116,6 +122,7 @@ impl Command {
             Command::Buoyancy(a) => a.run(),
             Command::Crosscheck(a) => a.run(),
             Command::Equilibrium(a) => a.run(),
+            Command::Hydrostatics(a) => a.run(),
             Command::MeshCheck(a) => a.run(),
             Command::AddedMass(a) => a.run(),
             Command::Simulate(a) => a.run(),

@@ -12,6 +12,7 @@
 pub mod check;
 pub mod clip;
 pub mod model;
+pub mod particulars;
 pub mod repair;
 pub mod shells;
 pub mod sweep;
