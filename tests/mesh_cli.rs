@@ -580,3 +580,114 @@ fn the_robots_cylinder_has_its_closed_form_particulars() {
     // Printed to 7 significant digits.
     assert!((v[4] - particular(&out, "V")).abs() < 1e-6 * v[4], "{v:?}");
 }
+
+/// The GZ curve's CSV rows `(heel_deg, gz_m, trim_deg)` of `hydrofit stability`.
+fn gz_rows(path: &std::path::Path) -> Vec<[f64; 3]> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+            [v[0], v[1], v[2]]
+        })
+        .collect()
+}
+
+/// The robot's cylinder heels about its own axis without changing its wet shape: a circle's
+/// metacentre is its centre, so `GZ = (r - KG) sin(phi)` at every heel (closed form).
+#[test]
+fn the_robots_cylinder_rights_itself_with_gm_sin_phi_at_every_heel() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("gz.csv");
+    let o = hydrofit(&[
+        "stability",
+        "--draught",
+        "0.1",
+        "--kg",
+        "0.05",
+        "--heel-deg",
+        "0",
+        "90",
+        "5",
+        "-o",
+        csv.to_str().unwrap(),
+    ]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success(),
+        "{out}{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let rows = gz_rows(&csv);
+    assert_eq!(rows.len(), 19);
+    for [heel, gz, _] in rows {
+        let expect = (0.06875 - 0.05) * heel.to_radians().sin();
+        assert!(
+            (gz - expect).abs() < 2e-5,
+            "heel {heel}: {gz} against {expect}"
+        );
+    }
+    // GM_0 0.01875 m is above 0.15 m nowhere: the criteria are printed and this one fails.
+    assert!(
+        out.contains("initial metacentric height GM_0 (2.2.4)") && out.contains("FAIL"),
+        "{out}"
+    );
+}
+
+/// DTMB 5415 at its design condition (SIMMAN 2008: T 6.15 m, KG 7.555 m): the curve starts
+/// at 0 with the slope GM_0 (the invariant dGZ/dphi = GM_T at the upright), the ship does
+/// not trim upright (G is above B), and the criteria are evaluated.
+#[test]
+fn the_dtmb_5415_gz_curve_starts_with_the_slope_gm() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("gz.csv");
+    let stl = crate::root().join("tests/fixtures/dtmb5415-stl/dtmb5415.stl");
+    let o = hydrofit(&[
+        "stability",
+        "--stl",
+        stl.to_str().unwrap(),
+        "--z-up",
+        "--baseline-m",
+        "0",
+        "--draught",
+        "6.15",
+        "--kg",
+        "7.555",
+        "--heel-deg",
+        "0",
+        "45",
+        "0.5",
+        "-o",
+        csv.to_str().unwrap(),
+    ]);
+    let out = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(
+        o.status.success(),
+        "{out}{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let gm0: f64 = out
+        .split("GM_0 ")
+        .nth(1)
+        .and_then(|s| s.split(' ').next())
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!((gm0 - 1.95).abs() < 0.02, "{out}");
+    let rows = gz_rows(&csv);
+    assert!(
+        rows[0][1].abs() < 1e-6 && rows[0][2].abs() < 1e-4,
+        "{:?}",
+        rows[0]
+    );
+    let slope = rows[1][1] / rows[1][0].to_radians().sin();
+    assert!(
+        (slope - gm0).abs() < 0.01 * gm0,
+        "slope {slope} against GM_0 {gm0}"
+    );
+    assert!(
+        out.contains("area under GZ from 0 to 30 degrees (2.2.1)"),
+        "{out}"
+    );
+}

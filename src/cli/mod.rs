@@ -11,6 +11,7 @@ mod mesh_check;
 mod particulars;
 mod pipeline;
 mod refit;
+mod stability;
 mod tools;
 mod validate;
 mod values;
@@ -23,6 +24,7 @@ pub use mesh_check::MeshCheckArgs;
 pub use particulars::HydrostaticsArgs;
 pub use pipeline::{run_table, summary, FitArgs, IngestArgs, RunArgs, REALISTIC_SEED};
 pub use refit::{RefitArgs, ReplaceArg};
+pub use stability::StabilityArgs;
 pub use tools::{AddedMassArgs, ManoeuvresArgs, SimulateArgs, SynthArgs};
 pub use validate::ValidateArgs;
 
@@ -76,6 +78,10 @@ pub enum Command {
     /// displacement (waterline length and beam, wetted surface, C_B, C_M, LCB, KB, waterplane
     /// area, LCF, BM_T, BM_L, TPC; GM_T, GM_L and MCT for a KG), and curves against draught.
     Hydrostatics(HydrostaticsArgs),
+    /// The righting-arm (GZ) curve of a hull or a closed STL mesh at the displacement of an
+    /// upright condition (free sinkage and trim) for a KG, and the IS Code 2008 general
+    /// intact-stability criteria; the curve as CSV.
+    Stability(StabilityArgs),
     /// Check a CAD export (STL) as the mesh commands load it: vertices welded within a
     /// tolerance relative to its size, slivers and repeated facets dropped, crossings
     /// accepted when their effect on the enclosed volume is below 0.1 % of it; the report.
@@ -123,6 +129,7 @@ impl Command {
             Command::Crosscheck(a) => a.run(),
             Command::Equilibrium(a) => a.run(),
             Command::Hydrostatics(a) => a.run(),
+            Command::Stability(a) => a.run(),
             Command::MeshCheck(a) => a.run(),
             Command::AddedMass(a) => a.run(),
             Command::Simulate(a) => a.run(),

@@ -54,20 +54,34 @@ pub struct HydrostaticsArgs {
 }
 
 /// The body: a checked mesh (turned when its z is up), or a hull meshed finely.
-fn body(a: &HydrostaticsArgs) -> crate::Result<(Mesh, String)> {
-    if let Some(p) = &a.stl {
+pub(super) fn body(
+    stl: Option<&Path>,
+    hull: Option<&Path>,
+    z_up: bool,
+) -> crate::Result<(Mesh, String)> {
+    if let Some(p) = stl {
         let b = super::mesh_check::load_mesh(p)?;
         let mut m = b.mesh;
-        if a.z_up {
+        if z_up {
             m.vertices
                 .iter_mut()
                 .for_each(|v| *v = [v[0], -v[1], -v[2]]);
         }
         return Ok((m, p.display().to_string()));
     }
-    let h = crate::tables::read_hull(a.hull.as_deref())?;
+    let h = crate::tables::read_hull(hull)?;
     let tris = crate::tables::stl::mesh_hull(&h, HULL_MESH.0, HULL_MESH.1);
     Ok((Mesh::from_triangles(&tris), h.name.clone()))
+}
+
+/// What the draught is measured from: the baseline given in the file's vertical coordinate
+/// (`z_up`: up), else the deepest point.
+pub(super) fn keel(baseline_m: Option<f64>, z_up: bool) -> Keel {
+    match baseline_m {
+        Some(z) if z_up => Keel::Baseline(-z),
+        Some(z) => Keel::Baseline(z),
+        None => Keel::DeepestPoint,
+    }
 }
 
 /// `T1:T2:N`: N >= 2 draughts from T1 to T2 (0 < T1 < T2), at most 10,000.
@@ -259,13 +273,9 @@ impl HydrostaticsArgs {
                 ),
             ));
         }
-        let (mesh, name) = body(&self)?;
+        let (mesh, name) = body(self.stl.as_deref(), self.hull.as_deref(), self.z_up)?;
         let trim = self.trim_deg.to_radians();
-        let keel = match self.baseline_m {
-            Some(z) if self.z_up => Keel::Baseline(-z),
-            Some(z) => Keel::Baseline(z),
-            None => Keel::DeepestPoint,
-        };
+        let keel = keel(self.baseline_m, self.z_up);
         let rho = self.density;
         let out = curves.map(|_| {
             self.output.clone().unwrap_or_else(|| {

@@ -6,6 +6,7 @@ pub mod diff_plots;
 pub mod fit_plots;
 pub mod manoeuvring_plots;
 pub mod sim_plots;
+pub mod stability_plots;
 pub mod validation_plots;
 
 use crate::error::{Error, Result};

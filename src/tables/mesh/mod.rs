@@ -15,6 +15,7 @@ pub mod model;
 pub mod particulars;
 pub mod repair;
 pub mod shells;
+pub mod stability;
 pub mod sweep;
 pub mod table;
 
