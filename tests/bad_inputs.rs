@@ -150,6 +150,8 @@ const CASES: &[Case] = &[
     case(3, "hydrostatics displacement beyond the body", &[], &["hydrostatics", "--displacement", "1e9"], &["--displacement", "displaces less"]),
     case(3, "stability heels reversed", &[], &["stability", "--draught", "0.1", "--kg", "0.05", "--heel-deg", "90", "0", "1", "-o", "gz.csv"], &["--heel-deg", "END >= START"]),
     case(3, "stability too many heels", &[], &["stability", "--draught", "0.1", "--kg", "0.05", "--heel-deg", "0", "90", "0.001", "-o", "gz.csv"], &["--heel-deg", "3601"]),
+    case(3, "hydrostatics draught beyond the hull", &[], &["hydrostatics", "--draught", "0.5"], &["draught 0.5", "0.1375"]),
+    case(3, "stability draught beyond the hull", &[], &["stability", "--draught", "0.2", "--kg", "0.05", "-o", "gz.csv"], &["draught 0.2", "extent"]),
     case(3, "hull zero radius", &[Put("h.toml", "name = \"h\"\n[[piece]]\nkind = \"cylinder\"\nx0 = -0.6\nx1 = 0.6\nr = 0.0\n")], &["buoyancy", "--hull", "h.toml", "-o", "t.json"], &["h.toml", "r"]),
     case(3, "hull negative radius", &[Put("h.toml", "name = \"h\"\n[[piece]]\nkind = \"cylinder\"\nx0 = -0.6\nx1 = 0.6\nr = -0.06875\n")], &["buoyancy", "--hull", "h.toml", "-o", "t.json"], &["h.toml"]),
     case(3, "hull reversed", &[Put("h.toml", "name = \"h\"\n[[piece]]\nkind = \"cylinder\"\nx0 = 0.6\nx1 = -0.6\nr = 0.06875\n")], &["buoyancy", "--hull", "h.toml", "-o", "t.json"], &["h.toml"]),

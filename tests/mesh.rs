@@ -366,3 +366,109 @@ fn meshes_of_extreme_size_are_checked_without_overflow() {
     let huge = cuboid([-1e300; 3], [1e300; 3]);
     assert!(check(&Mesh::from_triangles(&huge)).is_err());
 }
+
+/// The Wigley hull `y = +-(B/2) (1 - (2x/L)^2) (1 - (z/T)^2)` below the waterline (body z
+/// down from the waterline, 0 to T), wall-sided up to a deck `f` above it, as a closed mesh
+/// of `nx` stations and `nz` waterlines a side.
+fn wigley(l: f64, b: f64, t: f64, f: f64, nx: usize, nz: usize) -> Mesh {
+    let half = |x: f64, z: f64| {
+        let u = 2.0 * x / l;
+        let w = if z > 0.0 { 1.0 - (z / t).powi(2) } else { 1.0 };
+        0.5 * b * (1.0 - u * u) * w
+    };
+    // Heights from the deck (z = -f) through the waterline (0) to the keel (t).
+    let zs: Vec<f64> = std::iter::once(-f)
+        .chain((0..=nz).map(|k| t * k as f64 / nz as f64))
+        .collect();
+    let xs: Vec<f64> = (0..=nx)
+        .map(|i| -l / 2.0 + l * i as f64 / nx as f64)
+        .collect();
+    let p = |i: usize, k: usize, side: f64| [xs[i], side * half(xs[i], zs[k]), zs[k]];
+    let mut tris: Vec<Tri> = Vec::new();
+    for side in [1.0, -1.0] {
+        for i in 0..nx {
+            for k in 0..zs.len() - 1 {
+                let (a, b2, c, d) = (
+                    p(i, k, side),
+                    p(i + 1, k, side),
+                    p(i + 1, k + 1, side),
+                    p(i, k + 1, side),
+                );
+                if side > 0.0 {
+                    tris.push([a, b2, c]);
+                    tris.push([a, c, d]);
+                } else {
+                    tris.push([a, c, b2]);
+                    tris.push([a, d, c]);
+                }
+            }
+        }
+    }
+    // The deck: strips between the two sides at z = -f.
+    for i in 0..nx {
+        let (a, b2, c, d) = (
+            p(i, 0, -1.0),
+            p(i + 1, 0, -1.0),
+            p(i + 1, 0, 1.0),
+            p(i, 0, 1.0),
+        );
+        tris.push([a, b2, c]);
+        tris.push([a, c, d]);
+    }
+    let tris: Vec<Tri> = tris
+        .into_iter()
+        .filter(|t| {
+            let n = hydrosim::frame::cross(
+                [t[1][0] - t[0][0], t[1][1] - t[0][1], t[1][2] - t[0][2]],
+                [t[2][0] - t[0][0], t[2][1] - t[0][1], t[2][2] - t[0][2]],
+            );
+            // Zero-area facets, and those in the centre plane (at the keel's ends the two
+            // sides' facets coincide there).
+            n.iter().any(|c| c.abs() > 0.0) && !t.iter().all(|p| p[1] == 0.0)
+        })
+        .collect();
+    let mut m = Mesh::from_triangles(&tris);
+    if m.signed_volume() < 0.0 {
+        m.facets.iter_mut().for_each(|f| f.swap(1, 2));
+    }
+    m
+}
+
+/// The Wigley hull against its closed forms (within 0.1 %): `V = 4 L B T / 9`, `KB = 5 T /
+/// 8`, `A_WP = 2 L B / 3`, `BM_T = 3 B^2 / (35 T)` (`I_T = 4 L B^3 / 105`), and its GZ
+/// curve's initial slope `GM_0`.
+#[test]
+fn the_wigley_hull_has_its_closed_form_particulars_and_gz_slope() {
+    use hydrofit::tables::mesh::particulars::{at_draught, Keel};
+    use hydrofit::tables::mesh::stability::gz_curve;
+    let (l, b, t, f) = (100.0, 10.0, 6.25, 4.0);
+    let m = wigley(l, b, t, f, 400, 120);
+    if let Err(e) = check(&m) {
+        let f = match e {
+            MeshDefect::NonManifold { facet, .. } => facet,
+            _ => 0,
+        };
+        panic!("{e:?}: {:?}", m.triangle(f));
+    }
+    let p = at_draught(&m, t, 0.0, Keel::DeepestPoint);
+    let close = |got: f64, expect: f64, what: &str| {
+        assert!(
+            (got - expect).abs() <= 1e-3 * expect.abs(),
+            "{what}: {got} against {expect}"
+        );
+    };
+    close(p.volume_m3, 4.0 * l * b * t / 9.0, "volume");
+    close(p.kb_m, 5.0 * t / 8.0, "KB");
+    close(p.waterplane_area_m2, 2.0 * l * b / 3.0, "waterplane area");
+    close(p.bm_t_m, 3.0 * b * b / (35.0 * t), "BM_T");
+    close(p.block_coefficient, 4.0 / 9.0, "C_B");
+    let kg = 4.0;
+    let gm0 = 5.0 * t / 8.0 + 3.0 * b * b / (35.0 * t) - kg;
+    let g = [0.0, 0.0, t - kg];
+    let curve = gz_curve(&m, p.volume_m3, g, &[0.0, 0.5f64.to_radians()], 0.0, true);
+    close(
+        curve[1].gz_m / 0.5f64.to_radians().sin(),
+        gm0,
+        "GZ slope at 0.5 degrees",
+    );
+}

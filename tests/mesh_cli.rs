@@ -691,3 +691,29 @@ fn the_dtmb_5415_gz_curve_starts_with_the_slope_gm() {
         "{out}"
     );
 }
+
+/// A KG above the metacentre is not refused: the upright is reported unstable, the curve is
+/// negative at small heels and GM_0 fails its criterion.
+#[test]
+fn a_kg_above_the_metacentre_is_reported_unstable() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("gz.csv");
+    let o = hydrofit(&[
+        "stability",
+        "--draught",
+        "0.1",
+        "--kg",
+        "0.09",
+        "-o",
+        csv.to_str().unwrap(),
+    ]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success(),
+        "{out}{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(out.contains("unstable upright: GM_0 = -0.0212"), "{out}");
+    let rows = gz_rows(&csv);
+    assert!(rows[1][1] < 0.0, "{:?}", rows[1]);
+}

@@ -51,6 +51,11 @@ impl Layout {
         self.reports.join("hydrostatics")
     }
 
+    /// `reports/stability`: the robot's surface stability page.
+    pub fn stability(&self) -> PathBuf {
+        self.reports.join("stability")
+    }
+
     /// `reports/crosscheck`.
     pub fn crosscheck(&self) -> PathBuf {
         self.reports.join("crosscheck")

@@ -11,6 +11,7 @@ mod mesh_check;
 mod particulars;
 mod pipeline;
 mod refit;
+mod robot_stability;
 mod stability;
 mod tools;
 mod validate;

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 
 /// Facets around and rings along a hull meshed for its particulars: the 1440-gon's area is
 /// 3.2e-6 below the circle's, well under a table's accuracy.
-const HULL_MESH: (usize, usize) = (1440, 200);
+pub(super) const HULL_MESH: (usize, usize) = (1440, 200);
 
 /// Arguments of `hydrofit hydrostatics`.
 #[derive(Debug, Clone, clap::Args)]
@@ -82,6 +82,30 @@ pub(super) fn keel(baseline_m: Option<f64>, z_up: bool) -> Keel {
         Some(z) => Keel::Baseline(z),
         None => Keel::DeepestPoint,
     }
+}
+
+/// Why draught `t` (m) cannot be floated at: the body is wholly dry or wholly under water
+/// there (its extent from the keel, at the trim, is in the message).
+pub(super) fn check_draught(
+    mesh: &Mesh,
+    t: f64,
+    trim: f64,
+    keel: Keel,
+    input: &Path,
+) -> crate::Result<()> {
+    let (dry, wet) = particulars::draught_range(mesh, trim, keel);
+    if t > dry && t < wet {
+        return Ok(());
+    }
+    Err(crate::Error::invalid(
+        input,
+        None,
+        format!(
+            "draught {t} m: expected one within the body's extent, {:.6} to {:.6} m from the keel at this trim (beyond it the body is wholly dry or wholly under water)",
+            dry.max(0.0),
+            wet
+        ),
+    ))
 }
 
 /// `T1:T2:N`: N >= 2 draughts from T1 to T2 (0 < T1 < T2), at most 10,000.
@@ -294,6 +318,12 @@ impl HydrostaticsArgs {
             })?),
             (None, None) => None,
         };
+        for t in draught
+            .iter()
+            .chain(curves.iter().flat_map(|c| [&c.0, &c.1]))
+        {
+            check_draught(&mesh, *t, trim, keel, &input)?;
+        }
         if let Some(t) = draught {
             let p = particulars::at_draught(&mesh, t, trim, keel);
             println!(

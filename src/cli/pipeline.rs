@@ -277,6 +277,7 @@ fn run_all(batch: &Path, layout: &Layout, scenarios: &Path) -> crate::Result<()>
         tol_volume: 1e-3,
         tol_position: 1e-3,
     })?;
+    super::robot_stability::write_page(&layout.stability())?;
     validation_runs(layout, scenarios)?;
     manoeuvre_sets(layout, scenarios, &real)?;
     validation_page(layout, scenarios)?;

@@ -1,7 +1,7 @@
 //! `hydrofit stability`: the GZ curve of a mesh or a hull at the displacement of an upright
 //! condition, with free sinkage and trim, and the IS Code 2008 general criteria.
 
-use super::particulars::{body, keel};
+use super::particulars::{body, check_draught, keel};
 use super::values;
 use crate::tables::grid::{self, AxisUse};
 use crate::tables::mesh::particulars::{self, Keel};
@@ -72,7 +72,7 @@ fn keel_z(mesh: &Mesh, keel: Keel, trim: f64) -> f64 {
 }
 
 /// The curve's CSV.
-fn curve_csv(curve: &[GzPoint]) -> String {
+pub(super) fn curve_csv(curve: &[GzPoint]) -> String {
     let mut s = String::from("heel_deg,gz_m,trim_deg,origin_depth_m\n");
     for p in curve {
         let _ = writeln!(
@@ -150,6 +150,7 @@ impl StabilityArgs {
                 })?
             }
         };
+        check_draught(&mesh, draught, trim, keel, &input)?;
         let p = particulars::at_draught(&mesh, draught, trim, keel);
         // G on the vertical through the upright centre of buoyancy, KG above the keel.
         let gz = keel_z(&mesh, keel, trim) - self.kg;
@@ -172,6 +173,9 @@ impl StabilityArgs {
             out.display(),
             png.display()
         );
+        if gm0 < 0.0 {
+            println!("  unstable upright: GM_0 = {gm0:.4} m < 0 (G above the metacentre); the body lolls to the first heel where GZ turns positive");
+        }
         print_criteria(&curve, gm0);
         Ok(())
     }

@@ -177,7 +177,7 @@ pub enum Keel {
 }
 
 /// The world depth of the keel when CO is at the surface, at pitch `trim` (rad).
-fn keel_depth(mesh: &Mesh, trim: f64, keel: Keel) -> f64 {
+pub fn keel_depth(mesh: &Mesh, trim: f64, keel: Keel) -> f64 {
     let att = Attitude::new(trim, 0.0);
     match keel {
         Keel::DeepestPoint => world(mesh, &att)
@@ -194,7 +194,7 @@ pub fn origin_depth(mesh: &Mesh, trim: f64, draught: f64, keel: Keel) -> f64 {
 }
 
 /// The draughts at which the body at pitch `trim` is wholly dry and wholly wet, m.
-fn draught_range(mesh: &Mesh, trim: f64, keel: Keel) -> (f64, f64) {
+pub fn draught_range(mesh: &Mesh, trim: f64, keel: Keel) -> (f64, f64) {
     let w = world(mesh, &Attitude::new(trim, 0.0));
     let z = w.iter().map(|p| p[2]);
     let (top, bottom) = (

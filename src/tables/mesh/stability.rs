@@ -11,6 +11,9 @@
 use super::clip;
 use super::model::{Attitude, Mesh, Pose};
 
+/// The largest trim the free-trim search goes to, rad (89 degrees).
+const MAX_TRIM_RAD: f64 = 1.5533430342749532;
+
 /// One point of the GZ curve.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GzPoint {
@@ -56,15 +59,15 @@ fn trim_lever(mesh: &Mesh, volume: f64, g: [f64; 3], theta: f64, phi: f64) -> f6
     b[0] - gw[0]
 }
 
-/// The pitch (rad) within `start +- 0.5 rad` at which the trimming lever vanishes, by the
-/// secant method from `start` (bisection once bracketed); `start` itself when the lever does
-/// not change with pitch.
+/// The pitch (rad, within +-89 degrees) at which the trimming lever vanishes, by the secant
+/// method from `start` (bisection once bracketed); `start` itself when the lever does not
+/// change with pitch.
 fn free_trim(mesh: &Mesh, volume: f64, g: [f64; 3], phi: f64, start: f64) -> f64 {
     let f = |t: f64| trim_lever(mesh, volume, g, t, phi);
     let (mut a, mut fa) = (start, f(start));
     let mut b = start + 0.01;
     let mut fb = f(b);
-    for _ in 0..60 {
+    for _ in 0..100 {
         if fa.abs() < 1e-12 {
             return a;
         }
@@ -75,7 +78,7 @@ fn free_trim(mesh: &Mesh, volume: f64, g: [f64; 3], phi: f64, start: f64) -> f64
         } else {
             return a;
         };
-        let next = next.clamp(start - 0.5, start + 0.5);
+        let next = next.clamp(-MAX_TRIM_RAD, MAX_TRIM_RAD);
         let fnext = f(next);
         if fa * fnext < 0.0 {
             (b, fb) = (next, fnext);
@@ -249,11 +252,19 @@ mod tests {
     fn a_box_barge_rights_itself_as_the_wall_sided_formula_says() {
         // Biran & Lopez-Pulido: before the deck edge immerses or the bilge emerges (here
         // tan(phi) < 2 T / B = 0.6, 31 degrees), GZ = sin(phi) (KB + BM_T (1 + tan^2(phi)/2) - KG).
-        let (l, b, d, t, kg) = (100.0, 20.0, 15.0, 6.0, 5.0);
+        // Depth 15 m: the bilge emerges first (31 degrees); depth 10 m: the deck edge
+        // immerses first (tan(phi) = (D - T) / (B / 2), 21.8 degrees).
+        for (d, last) in [(15.0, 30), (10.0, 21)] {
+            wall_sided(d, last);
+        }
+    }
+
+    fn wall_sided(d: f64, last: i32) {
+        let (l, b, t, kg) = (100.0, 20.0, 6.0, 5.0);
         let m = box_mesh(l, b, d);
         let keel = d / 2.0;
         let g = [0.0, 0.0, keel - kg];
-        let heels: Vec<f64> = (0..=30).map(|k| f64::from(k).to_radians()).collect();
+        let heels: Vec<f64> = (0..=last).map(|k| f64::from(k).to_radians()).collect();
         for free in [false, true] {
             let curve = gz_curve(&m, l * b * t, g, &heels, 0.0, free);
             for p in &curve {
@@ -270,6 +281,10 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn the_criteria_of_a_sine_curve_are_its_integrals() {
         // The criteria from the closed form's curve: GM_0 = KB + BM_T - KG.
         let curve: Vec<GzPoint> = (0..=40)
             .map(|k| {
