@@ -429,6 +429,30 @@ fn a_ship_mesh_gets_a_grid_that_fits_it_and_its_design_draught_displacement() {
     // The independent clipping script's 8,386.4651 m^3 (fixture README), within 0.05 %.
     assert!((row[3] - 8386.4651).abs() < 5e-4 * 8386.4651, "{row:?}");
     assert_eq!(csv.lines().count(), 1 + 2 * 2, "heel 180 180 is one heel");
+    // --z-up turns the file instead: the same row at heel 0.
+    let up = dir.path().join("up.json");
+    let grid = [
+        "--z-up",
+        "--depth-m",
+        "6.15",
+        "6.25",
+        "0.1",
+        "--pitch-deg",
+        "0",
+        "1",
+        "1",
+    ];
+    let o = buoyancy_stl(&stl, &up, &grid);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let csv = std::fs::read_to_string(up.with_extension("csv")).unwrap();
+    let v: f64 = csv
+        .lines()
+        .find(|l| l.starts_with("6.15,0,0,"))
+        .and_then(|l| l.split(',').nth(3))
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!((v - row[3]).abs() < 1e-9 * v, "{v} against {}", row[3]);
 }
 
 /// A grid past the cap is refused naming the option and a grid that fits under it.

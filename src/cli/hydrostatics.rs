@@ -112,7 +112,14 @@ fn heel_axis(heel_deg: Option<&[f64]>, path: &Path) -> crate::Result<hydrosim::t
 /// `hydrofit buoyancy --stl`: check the mesh, sweep the table, write it (and the upright
 /// slice for the simulator).
 pub(super) fn buoyancy_mesh(path: &Path, o: &BuoyancyArgs) -> crate::Result<()> {
-    let body = super::mesh_check::load_mesh(path)?;
+    let mut body = super::mesh_check::load_mesh(path)?;
+    if o.z_up {
+        // Turned 180 degrees about x: volume, area and reach are unchanged.
+        body.mesh
+            .vertices
+            .iter_mut()
+            .for_each(|v| *v = [v[0], -v[1], -v[2]]);
+    }
     let (z, t) = table_axes(o, path, || {
         (
             grid::fitted_depth_axis(body.bounding_radius()),
@@ -292,6 +299,10 @@ pub struct BuoyancyArgs {
     /// or binary), checked before use.
     #[arg(long)]
     pub stl: Option<PathBuf>,
+    /// The mesh file's z points up (most ship and CAD files): it is turned 180 degrees about
+    /// x into the body frame (z down) before the table is made.
+    #[arg(long, requires = "stl")]
+    pub z_up: bool,
     /// Heel axis for a mesh: start, end and step in degrees (default: heel 0 only).
     #[arg(long, num_args = 3, value_names = ["START", "END", "STEP"], allow_hyphen_values = true, requires = "stl")]
     pub heel_deg: Option<Vec<f64>>,
