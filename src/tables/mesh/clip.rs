@@ -49,42 +49,20 @@ struct Sums {
 
 impl Sums {
     fn add_clipped(&mut self, w: [[f64; 3]; 3]) {
-        let wet = w.map(|p| p[2] > 0.0);
-        match wet.iter().filter(|&&b| b).count() {
-            0 => {}
-            3 => self.add_triangle(w),
-            _ => {
-                // Sutherland-Hodgman on z >= 0: the two cut points are consecutive.
-                let mut poly: Vec<[f64; 3]> = Vec::with_capacity(4);
-                let mut cut = Vec::with_capacity(2);
-                for i in 0..3 {
-                    let (p, q) = (w[i], w[(i + 1) % 3]);
-                    if wet[i] {
-                        poly.push(p);
-                    }
-                    if wet[i] != wet[(i + 1) % 3] {
-                        let t = p[2] / (p[2] - q[2]);
-                        let c = [p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1]), 0.0];
-                        cut.push(poly.len());
-                        poly.push(c);
-                    }
-                }
-                for k in 1..poly.len() - 1 {
-                    self.add_triangle([poly[0], poly[k], poly[k + 1]]);
-                }
-                // The polygon edge from the first cut point to the second lies in the
-                // waterplane (when the first is the polygon's last vertex, it closes back).
-                let (i, j) = (cut[0], cut[1]);
-                let (p, q) = if j == i + 1 {
-                    (poly[i], poly[j])
-                } else {
-                    (poly[j], poly[i])
-                };
-                let c = p[0] * q[1] - q[0] * p[1];
-                self.area += 0.5 * c;
-                self.ax += (p[0] + q[0]) * c / 6.0;
-                self.ay += (p[1] + q[1]) * c / 6.0;
-            }
+        let (poly, edge) = wet_polygon(w);
+        if poly.len() < 3 {
+            return;
+        }
+        for k in 1..poly.len() - 1 {
+            self.add_triangle([poly[0], poly[k], poly[k + 1]]);
+        }
+        // The polygon edge between the two cut points lies in the waterplane.
+        if let Some((i, j)) = edge {
+            let (p, q) = (poly[i], poly[j]);
+            let c = p[0] * q[1] - q[0] * p[1];
+            self.area += 0.5 * c;
+            self.ax += (p[0] + q[0]) * c / 6.0;
+            self.ay += (p[1] + q[1]) * c / 6.0;
         }
     }
 
@@ -103,4 +81,34 @@ impl Sums {
             self.mz += k * 0.5 * m[2] * m[2];
         }
     }
+}
+
+/// The wet part of a world triangle (z >= 0) as a polygon, with the index pair of its
+/// waterline edge when the surface cuts it (Sutherland-Hodgman on z >= 0: the two cut
+/// points are consecutive; the edge runs from the first to the second, or back when the
+/// first is the polygon's last vertex).
+pub(super) fn wet_polygon(w: [[f64; 3]; 3]) -> (Vec<[f64; 3]>, Option<(usize, usize)>) {
+    let wet = w.map(|p| p[2] > 0.0);
+    let mut poly = Vec::with_capacity(4);
+    let mut cut = Vec::with_capacity(2);
+    for i in 0..3 {
+        let (p, q) = (w[i], w[(i + 1) % 3]);
+        if wet[i] {
+            poly.push(p);
+        }
+        if wet[i] != wet[(i + 1) % 3] {
+            let t = p[2] / (p[2] - q[2]);
+            cut.push(poly.len());
+            poly.push([p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1]), 0.0]);
+        }
+    }
+    let edge = (cut.len() == 2).then(|| {
+        let (i, j) = (cut[0], cut[1]);
+        if j == i + 1 {
+            (i, j)
+        } else {
+            (j, i)
+        }
+    });
+    (poly, edge)
 }

@@ -12,7 +12,7 @@
 //! extent) and the segments where they cross the midship plane (the midship section's area
 //! by the shoelace formula in y and z; the waterline closes it at z = 0, adding nothing).
 
-use super::clip;
+use super::clip::{self, wet_polygon};
 use super::model::{Attitude, Mesh, Pose};
 use crate::tables::geometry::{dot, norm, sub};
 use hydrosim::frame::cross;
@@ -68,34 +68,6 @@ struct WetSums {
     extent: [f64; 4],
     /// Signed midship section sum.
     section: f64,
-}
-
-/// The wet part of a world triangle (z >= 0) as a polygon, with the index pair of its
-/// waterline edge when the surface cuts it.
-fn wet_polygon(w: [[f64; 3]; 3]) -> (Vec<[f64; 3]>, Option<(usize, usize)>) {
-    let wet = w.map(|p| p[2] > 0.0);
-    let mut poly = Vec::with_capacity(4);
-    let mut cut = Vec::with_capacity(2);
-    for i in 0..3 {
-        let (p, q) = (w[i], w[(i + 1) % 3]);
-        if wet[i] {
-            poly.push(p);
-        }
-        if wet[i] != wet[(i + 1) % 3] {
-            let t = p[2] / (p[2] - q[2]);
-            cut.push(poly.len());
-            poly.push([p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1]), 0.0]);
-        }
-    }
-    let edge = (cut.len() == 2).then(|| {
-        let (i, j) = (cut[0], cut[1]);
-        if j == i + 1 {
-            (i, j)
-        } else {
-            (j, i)
-        }
-    });
-    (poly, edge)
 }
 
 impl WetSums {
@@ -324,11 +296,11 @@ impl Particulars {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     /// A closed box `l x b x d` centred on CO (body frame, z down), facets facing out.
-    fn box_mesh(l: f64, b: f64, d: f64) -> Mesh {
+    pub(crate) fn box_mesh(l: f64, b: f64, d: f64) -> Mesh {
         let c = |i: usize| {
             [
                 if i & 1 == 0 { -l / 2.0 } else { l / 2.0 },

@@ -222,31 +222,7 @@ pub fn is_code_criteria(curve: &[GzPoint], gm0: f64) -> Vec<Criterion> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::tables::mesh::Mesh;
-
-    /// A closed box `l x b x d` centred on CO (body frame, z down), facets facing out.
-    fn box_mesh(l: f64, b: f64, d: f64) -> Mesh {
-        let c = |i: usize| {
-            [
-                if i & 1 == 0 { -l / 2.0 } else { l / 2.0 },
-                if i & 2 == 0 { -b / 2.0 } else { b / 2.0 },
-                if i & 4 == 0 { -d / 2.0 } else { d / 2.0 },
-            ]
-        };
-        let faces = [
-            [0, 2, 3, 1],
-            [4, 5, 7, 6],
-            [0, 1, 5, 4],
-            [2, 6, 7, 3],
-            [0, 4, 6, 2],
-            [1, 3, 7, 5],
-        ];
-        let tris: Vec<[[f64; 3]; 3]> = faces
-            .iter()
-            .flat_map(|f| [[c(f[0]), c(f[1]), c(f[2])], [c(f[0]), c(f[2]), c(f[3])]])
-            .collect();
-        Mesh::from_triangles(&tris)
-    }
+    use crate::tables::mesh::particulars::tests::box_mesh;
 
     #[test]
     fn a_box_barge_rights_itself_as_the_wall_sided_formula_says() {
