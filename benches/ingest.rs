@@ -8,6 +8,9 @@
 //!   620 MB in all); then the same with the cache on, first and second read.
 //! - Realistic: six report files of 10^6 rows of a converged value with noise printed as
 //!   `%.9g` (about 90 MB each), one of them with a level change at 60 % of its run.
+//! - The same six runs as OpenFOAM.org `forces.dat` files (the same values split 90 % /
+//!   10 % into pressure and viscous vectors in parentheses, time in seconds): the seconds per
+//!   run of the two solvers' batches, and their ratio.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -69,14 +72,30 @@ fn g9(v: f64) -> String {
 /// One realistic report file of `ROWS` rows: each column a converged value with noise of
 /// 2e-4 of it, `%.9g`; with `step`, the values 5 % lower before row `0.6 ROWS`.
 fn write_realistic(path: &Path, seed: u64, step: bool) -> u64 {
+    write_realistic_as(path, seed, step, Solver::Fluent)
+}
+
+/// Which solver's layout a realistic run is written in.
+#[derive(Clone, Copy, PartialEq)]
+enum Solver {
+    Fluent,
+    OpenFoam,
+}
+
+/// [`write_realistic`] in the layout of `solver`.
+fn write_realistic_as(path: &Path, seed: u64, step: bool, solver: Solver) -> u64 {
     let mut w = std::io::BufWriter::with_capacity(1 << 20, std::fs::File::create(path).unwrap());
-    writeln!(w, "\"force-mom-rfile\"").unwrap();
-    writeln!(w, "\"Iteration\" \"force-x etc..\"").unwrap();
-    writeln!(
-        w,
-        "(\"Iteration\" \"force-x\" \"force-y\" \"force-z\" \"moment-x\" \"moment-y\" \"moment-z\")"
-    )
-    .unwrap();
+    if solver == Solver::Fluent {
+        writeln!(w, "\"force-mom-rfile\"").unwrap();
+        writeln!(w, "\"Iteration\" \"force-x etc..\"").unwrap();
+        writeln!(
+            w,
+            "(\"Iteration\" \"force-x\" \"force-y\" \"force-z\" \"moment-x\" \"moment-y\" \"moment-z\")"
+        )
+        .unwrap();
+    } else {
+        writeln!(w, "# Forces\n# CofR        : (0.000000e+00 0.000000e+00 0.000000e+00)\n# Time        forces(pressure viscous)\tmoments(pressure viscous)").unwrap();
+    }
     let mut s = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
     let mut noise = || {
         // The sum of four uniforms: near enough to a normal of sd 0.577.
@@ -92,11 +111,32 @@ fn write_realistic(path: &Path, seed: u64, step: bool) -> u64 {
     let means: [f64; 6] = [-3.1, 0.21, 0.43, 0.052, -0.31, 0.024];
     let at = ROWS * 3 / 5;
     for i in 1..=ROWS {
-        write!(w, "{i}").unwrap();
-        for m in means {
+        let v = means.map(|m| {
             let level = if step && i < at { 0.95 * m } else { m };
-            let v = level + 3.5e-4 * m.abs() * noise();
-            write!(w, " {}", g9(v)).unwrap();
+            level + 3.5e-4 * m.abs() * noise()
+        });
+        if solver == Solver::Fluent {
+            write!(w, "{i}").unwrap();
+            for x in v {
+                write!(w, " {}", g9(x)).unwrap();
+            }
+        } else {
+            let (p, q) = (v.map(|x| 0.9 * x), v.map(|x| 0.1 * x));
+            write!(w, "{}\t", g9(i as f64 * 1e-3)).unwrap();
+            for k in [0, 3] {
+                write!(
+                    w,
+                    "(({} {} {}) ({} {} {})){}",
+                    g9(p[k]),
+                    g9(p[k + 1]),
+                    g9(p[k + 2]),
+                    g9(q[k]),
+                    g9(q[k + 1]),
+                    g9(q[k + 2]),
+                    if k == 0 { " " } else { "" }
+                )
+                .unwrap();
+            }
         }
         writeln!(w).unwrap();
     }
@@ -171,13 +211,23 @@ fn main() {
 /// A batch folder `name` under the temporary folder of `runs` report files written by
 /// `write(path, k)` (which returns the file's bytes), flushed to disk; its size in MB.
 fn batch(name: &str, runs: usize, write: impl Fn(&Path, usize) -> u64) -> (PathBuf, f64) {
+    batch_named(name, runs, "out", write)
+}
+
+/// [`batch`] with run files ending in `ext`.
+fn batch_named(
+    name: &str,
+    runs: usize,
+    ext: &str,
+    write: impl Fn(&Path, usize) -> u64,
+) -> (PathBuf, f64) {
     let dir = std::env::temp_dir().join(name);
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(dir.join("runs")).unwrap();
     let mut cases = String::from("file,rudder_deg,axis,direction,speed_mps\n");
     let mut bytes = 0;
     for k in 0..runs {
-        let name = format!("runs/r0_xpos_{k}.out");
+        let name = format!("runs/r0_xpos_{k}.{ext}");
         bytes += write(&dir.join(&name), k);
         cases.push_str(&format!("{name},0,x,+,{}\n", 0.3 * (k + 1) as f64));
     }
@@ -208,6 +258,20 @@ fn realistic() {
         fresh.0,
         mb / fresh.0,
         fresh.1
+    );
+    if std::env::var_os("HYDROFIT_BENCH_KEEP").is_none() {
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+    let (dir, of_mb) = batch_named("hydrofit-bench-ingest-openfoam", 6, "dat", |p, k| {
+        write_realistic_as(p, k as u64 + 11, k == 2, Solver::OpenFoam)
+    });
+    let of = self::fresh(&dir, &dir.join("samples.csv"));
+    println!(
+        "ingest of the same 6 runs as OpenFOAM forces.dat files, {of_mb:.0} MB, no cache: {:.2} s, {:.0} MB/s, peak {:.0} MB; OpenFOAM / Fluent time {:.2}",
+        of.0,
+        of_mb / of.0,
+        of.1,
+        of.0 / fresh.0
     );
     if std::env::var_os("HYDROFIT_BENCH_KEEP").is_none() {
         let _ = std::fs::remove_dir_all(&dir);

@@ -62,6 +62,29 @@ fn dense_offsets() -> String {
 }
 use Edit::*;
 
+/// A run added to the batch for the OpenFOAM and STAR-CCM+ cases.
+const ROW: &str = "runs/of.dat,-10,y,+,0.3\n";
+const ROW_CASE: &str = "runs/ofcase,-10,y,+,0.3\n";
+const ROW_STAR: &str = "runs/star.csv,-10,y,+,0.3\n";
+/// The Foundation's `forces.dat`, three rows.
+const OF_ORG: &str = "# Forces\n# CofR        : (0 0 0)\n# Time        forces(pressure viscous)\tmoments(pressure viscous)\n\
+0.1\t((1 2 3) (0.1 0.2 0.3)) ((4 5 6) (0.4 0.5 0.6))\n\
+0.2\t((1 2 3) (0.1 0.2 0.3)) ((4 5 6) (0.4 0.5 0.6))\n\
+0.3\t((1 2 3) (0.1 0.2 0.3)) ((4 5 6) (0.4 0.5 0.6))\n";
+/// ESI's `force.dat`, three rows.
+const OF_ESI: &str = "# Force\n# CofR        : (0 0 0)\n#\n# Time        \ttotal_x total_y total_z\tpressure_x pressure_y pressure_z\tviscous_x viscous_y viscous_z\n\
+0.1 1.1 2.2 3.3 1 2 3 0.1 0.2 0.3\n0.2 1.1 2.2 3.3 1 2 3 0.1 0.2 0.3\n0.3 1.1 2.2 3.3 1 2 3 0.1 0.2 0.3\n";
+/// A `coefficient.dat` (v2006 order), three rows.
+const OF_COEF: &str = "# Force coefficients\n# dragDir     : (1 0 0)\n# sideDir     : (0 1 0)\n# liftDir     : (0 0 1)\n\
+# rollAxis    : (1 0 0)\n# pitchAxis   : (0 1 0)\n# yawAxis     : (0 0 1)\n# magUInf     : 1.5\n# lRef        : 1.2\n\
+# Aref        : 0.0148\n# CofR        : (0 0 0)\n#\n# Time Cd Cs Cl CmRoll CmPitch CmYaw\n\
+1 0.3 0 0.1 0 0.01 0\n2 0.3 0 0.1 0 0.01 0\n3 0.3 0 0.1 0 0.01 0\n";
+/// A STAR-CCM+ monitor export, three rows.
+const STAR: &str = "\"Iteration\",\"Fx Monitor: Force (N)\",\"Fy Monitor: Force (N)\",\"Fz Monitor: Force (N)\",\"Mx Monitor: Moment (N-m)\",\"My Monitor: Moment (N-m)\",\"Mz Monitor: Moment (N-m)\"\n\
+1,1,2,3,4,5,6\n2,1,2,3,4,5,6\n3,1,2,3,4,5,6\n";
+/// A STAR-CCM+ report summary.
+const STAR_SUM: &str = "Report Name, Value, Unit, \nFx, 1.0, N, \nFy, 2.0, N, \nFz, 3.0, N, \nMx, 4.0, N-m, \nMy, 5.0, N-m, \nMz, 6.0, N-m, \n";
+
 /// A bad input: its class, a label, the edits, the command line and the fragments its error
 /// must hold (`line`: a `file:N` or `line N` place).
 struct Case {
@@ -308,6 +331,37 @@ const CASES: &[Case] = &[
     case(1, "buoyancy's CSV is its offsets table, refused before any work", &[Put("m2.toml", "name = \"m2\"\n[[piece]]\nkind = \"offsets\"\nfile = \"m2.csv\"\n"), Put("m2.csv", "x_m,r_m\n-0.6,0.06875\n0.6,0.06875\n")], &["buoyancy", "--hull", "m2.toml", "-o", "m2.json"], &["m2.csv", "overwrite an input"]),
     case(5, "refit onto a file whose sets record no points", &[Json("example.json", strip_points)], &["refit", "b", "--previous", "example.json", "-o", "r.json"], &["example.json", "record no points"]),
     case(1, "buoyancy --stl outputs collide", &[], &["buoyancy", "--stl", "m.stl", "-o", "k.csv"], &["k.csv", "two outputs of this command"]),
+    case(8, "openfoam row short mid-file", &[Append("b/cases.csv", ROW), Put("b/runs/of.dat", OF_ORG), Sub("b/runs/of.dat", "0.2\t((1 2 3) (0.1 0.2 0.3))", "0.2\t((1 2 3))")], &["ingest", "b", "-o", "s.csv"], &["of.dat", "expected 13 numbers", "line"]),
+    case(5, "openfoam groups of unequal parts", &[Append("b/cases.csv", ROW), Put("b/runs/of.dat", OF_ORG), Sub("b/runs/of.dat", "forces(pressure viscous)", "forces(pressure viscous porous)")], &["ingest", "b", "-o", "s.csv"], &["of.dat", "same parts", "line"]),
+    case(5, "openfoam a third vector in a row", &[Append("b/cases.csv", ROW), Put("b/runs/of.dat", OF_ORG), Sub("b/runs/of.dat", "0.1\t((1 2 3) (0.1 0.2 0.3))", "0.1\t((1 2 3) (0.1 0.2 0.3) (0 0 0))")], &["ingest", "b", "-o", "s.csv"], &["of.dat", "found 16", "line"]),
+    case(3, "openfoam nan mid-file", &[Append("b/cases.csv", ROW), Put("b/runs/of.dat", OF_ORG), Sub("b/runs/of.dat", "0.2\t((1 2 3)", "0.2\t((nan 2 3)")], &["ingest", "b", "-o", "s.csv"], &["of.dat", "nan", "line"]),
+    case(8, "openfoam no time header", &[Append("b/cases.csv", ROW), Put("b/runs/of.dat", OF_ORG), Sub("b/runs/of.dat", "# Time        forces(pressure viscous)\tmoments(pressure viscous)\n", "")], &["ingest", "b", "-o", "s.csv"], &["of.dat", "'# Time ...' header line"]),
+    case(8, "openfoam no data rows", &[Append("b/cases.csv", ROW), Put("b/runs/of.dat", "# Forces\n# CofR : (0 0 0)\n# Time forces(pressure viscous) moment(pressure viscous)\n")], &["ingest", "b", "-o", "s.csv"], &["of.dat", "no data rows"]),
+    case(5, "openfoam unknown layout", &[Append("b/cases.csv", ROW), Put("b/runs/of.dat", "# Probe 0 (0.1 0 0)\n# Time p\n0.1 1.0\n")], &["ingest", "b", "-o", "s.csv"], &["of.dat", "# Time p", "no known layout", "line"]),
+    case(5, "esi vectors out of order", &[Append("b/cases.csv", ROW), Put("b/runs/of.dat", OF_ESI), Sub("b/runs/of.dat", "total_x total_y total_z", "total_x total_z total_y")], &["ingest", "b", "-o", "s.csv"], &["of.dat", "expected vectors 'total_x total_y total_z'", "line"]),
+    case(5, "esi without its title", &[Append("b/cases.csv", ROW), Put("b/runs/of.dat", OF_ESI), Sub("b/runs/of.dat", "# Force\n", "")], &["ingest", "b", "-o", "s.csv"], &["of.dat", "'# Force' or '# Moment'", "line"]),
+    case(3, "openfoam CofR two numbers", &[Append("b/cases.csv", ROW), Put("b/runs/of.dat", OF_ORG), Sub("b/runs/of.dat", "(0 0 0)", "(0 0)")], &["ingest", "b", "-o", "s.csv"], &["of.dat", "centre of rotation", "line"]),
+    case(3, "openfoam CofR in millimetres", &[Append("b/cases.csv", ROW), Put("b/runs/of.dat", OF_ORG), Sub("b/runs/of.dat", "(0 0 0)", "(600 0 0)")], &["ingest", "b", "-o", "s.csv"], &["of.dat", "CofR", "millimetres"]),
+    case(5, "coefficients without magUInf", &[Append("b/cases.csv", ROW), Put("b/runs/of.dat", OF_COEF), Sub("b/runs/of.dat", "# magUInf     : 1.5\n", "")], &["ingest", "b", "-o", "s.csv"], &["of.dat", "magUInf", "mag_u_inf_mps"]),
+    case(5, "coefficients without Aref", &[Append("b/cases.csv", ROW), Put("b/runs/of.dat", OF_COEF), Sub("b/runs/of.dat", "# Aref        : 0.0148\n", "")], &["ingest", "b", "-o", "s.csv"], &["of.dat", "Aref", "a_ref_m2"]),
+    case(5, "coefficients without dragDir", &[Append("b/cases.csv", ROW), Put("b/runs/of.dat", OF_COEF), Sub("b/runs/of.dat", "# dragDir     : (1 0 0)\n", "")], &["ingest", "b", "-o", "s.csv"], &["of.dat", "dragDir"]),
+    case(3, "coefficients magUInf 0", &[Append("b/cases.csv", ROW), Put("b/runs/of.dat", OF_COEF), Sub("b/runs/of.dat", "magUInf     : 1.5", "magUInf     : 0")], &["ingest", "b", "-o", "s.csv"], &["of.dat", "magUInf", "positive"]),
+    case(3, "openfoam reference area negative in batch.toml", &[Append("b/batch.toml", "\n[openfoam]\na_ref_m2 = -1.0\n")], &["ingest", "b", "-o", "s.csv"], &["batch.toml", "openfoam.a_ref_m2", "positive"]),
+    case(5, "openfoam object a path", &[Append("b/batch.toml", "\n[openfoam]\nobject = \"../forces\"\n")], &["ingest", "b", "-o", "s.csv"], &["batch.toml", "openfoam.object", "no path"]),
+    case(5, "openfoam case with two force objects", &[Append("b/cases.csv", ROW_CASE), Put("b/runs/ofcase/postProcessing/forces_hull/0/forces.dat", OF_ORG), Put("b/runs/ofcase/postProcessing/forces_fin/0/forces.dat", OF_ORG)], &["ingest", "b", "-o", "s.csv"], &["ofcase", "'forces_fin', 'forces_hull'", "[openfoam] object"]),
+    case(5, "openfoam object not in the case", &[Append("b/batch.toml", "\n[openfoam]\nobject = \"forces_keel\"\n"), Append("b/cases.csv", ROW_CASE), Put("b/runs/ofcase/postProcessing/forces_hull/0/forces.dat", OF_ORG)], &["ingest", "b", "-o", "s.csv"], &["ofcase", "forces_keel", "'forces_hull'"]),
+    case(5, "openfoam restart about another centre", &[Append("b/cases.csv", ROW_CASE), Put("b/runs/ofcase/postProcessing/forces/0/forces.dat", OF_ORG), Put("b/runs/ofcase/postProcessing/forces/0.2/forces.dat", "# Forces\n# CofR : (0.5 0 0)\n# Time forces(pressure viscous) moment(pressure viscous)\n0.2 ((1 2 3) (0 0 0)) ((4 5 6) (0 0 0))\n")], &["ingest", "b", "-o", "s.csv"], &["0.2/forces.dat", "CofR", "not the same history"]),
+    case(5, "openfoam restart with other columns", &[Append("b/cases.csv", ROW_CASE), Put("b/runs/ofcase/postProcessing/forces/0/forces.dat", OF_ORG), Put("b/runs/ofcase/postProcessing/forces/0.2/forces.dat", "# Forces\n# CofR : (0 0 0)\n# Time forces(pressure viscous porous) moment(pressure viscous porous)\n0.2 ((1 2 3) (0 0 0) (0 0 0)) ((4 5 6) (0 0 0) (0 0 0))\n")], &["ingest", "b", "-o", "s.csv"], &["0.2/forces.dat", "columns differ", "line"]),
+    case(8, "openfoam case with no force output", &[Append("b/cases.csv", ROW_CASE), Put("b/runs/ofcase/postProcessing/yPlus/0/yPlus.dat", "# y+ ()\n# Time patch min max average\n")], &["ingest", "b", "-o", "s.csv"], &["ofcase", "no OpenFOAM force output"]),
+    case(4, "openfoam force file a FIFO", &[Append("b/cases.csv", ROW_CASE), Put("b/runs/ofcase/postProcessing/forces/0/x", ""), Fifo("b/runs/ofcase/postProcessing/forces/0/forces.dat")], &["ingest", "b", "-o", "s.csv"], &["ofcase", "no OpenFOAM force output"]),
+    case(5, "two OpenFOAM layouts in one case", &[Append("b/cases.csv", ROW_CASE), Put("b/runs/ofcase/postProcessing/forces/0/forces.dat", OF_ORG), Put("b/runs/ofcase/postProcessing/forces/0/force.dat", OF_ESI)], &["ingest", "b", "-o", "s.csv"], &["ofcase", "both the OpenFOAM.org forces.dat layout and ESI"]),
+    case(5, "star unit not a force unit", &[Append("b/cases.csv", ROW_STAR), Put("b/runs/star.csv", STAR), Sub("b/runs/star.csv", "Force (N)", "Force (psi)")], &["ingest", "b", "-o", "s.csv"], &["star.csv", "unit 'psi'", "line"]),
+    case(8, "star row short mid-file", &[Append("b/cases.csv", ROW_STAR), Put("b/runs/star.csv", STAR), Sub("b/runs/star.csv", "2,1,2,3,4,5,6", "2,1,2,3")], &["ingest", "b", "-o", "s.csv"], &["star.csv", "expected 7 fields", "line"]),
+    case(5, "star iteration going back", &[Append("b/cases.csv", ROW_STAR), Put("b/runs/star.csv", STAR), Sub("b/runs/star.csv", "3,1,2,3,4,5,6", "1,1,2,3,4,5,6")], &["ingest", "b", "-o", "s.csv"], &["star.csv", "does not follow", "line"]),
+    case(3, "star time in milliseconds", &[Append("b/cases.csv", ROW_STAR), Put("b/runs/star.csv", STAR), Sub("b/runs/star.csv", "\"Iteration\"", "\"Physical Time: Physical Time (ms)\"")], &["ingest", "b", "-o", "s.csv"], &["star.csv", "expected s", "line"]),
+    case(8, "star summary value not a number", &[Append("b/cases.csv", ROW_STAR), Put("b/runs/star.csv", STAR_SUM), Sub("b/runs/star.csv", "Fy, 2.0", "Fy, two")], &["ingest", "b", "-o", "s.csv"], &["star.csv", "two", "line"]),
+    case(5, "star summary unit not a force unit", &[Append("b/cases.csv", ROW_STAR), Put("b/runs/star.csv", STAR_SUM), Sub("b/runs/star.csv", "Fx, 1.0, N,", "Fx, 1.0, Pa,")], &["ingest", "b", "-o", "s.csv"], &["star.csv", "unit 'Pa'", "line"]),
+    case(8, "star summary with no reports", &[Append("b/cases.csv", ROW_STAR), Put("b/runs/star.csv", "Report Name, Value, Unit, \n")], &["ingest", "b", "-o", "s.csv"], &["star.csv", "no report rows"]),
 ];
 
 const PANELS_100000: &str = "\n[added_mass]\npanels = 100000\n";

@@ -13,6 +13,7 @@ mod fit;
 mod manoeuvring;
 mod mesh;
 mod mesh_cli;
+mod openfoam;
 mod outputs;
 mod props;
 mod readers;

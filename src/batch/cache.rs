@@ -283,6 +283,7 @@ struct Extracted {
     status: Status,
     notes: Vec<String>,
     segment: Segment,
+    parts: Vec<super::sample::LoadParts>,
 }
 
 /// SHA-256 (hex) of a file's bytes, read 1 MiB at a time (a 10^6-row history is never
@@ -313,6 +314,11 @@ pub(super) fn key(
 ) -> Result<String> {
     let mut files = Vec::new();
     for p in &case.files {
+        if p.is_dir() {
+            // An OpenFOAM case folder: every force file it reads.
+            files.extend(super::solvers::folder_files(p, cfg)?);
+            continue;
+        }
         files.push(p.clone());
         files.extend(index.continuation_files(p));
     }
@@ -337,6 +343,9 @@ pub(super) fn key(
             "columns": cfg.columns,
             "convergence": cfg.convergence,
             "forces": cfg.forces,
+            // Coefficient files become forces at these reference values and density.
+            "openfoam": cfg.openfoam,
+            "density_kg_m3": cfg.density_kg_m3,
             "measured": cfg.measured,
         },
         "case": [case.rudder_deg, case.axis.index() as f64, case.direction.sign(), case.speed_mps,
@@ -367,6 +376,7 @@ pub(super) fn get(dir: &Path, key: &str, case: &Case) -> Option<Sample> {
         notes: x.notes,
         segment: x.segment,
         origin: None,
+        parts: x.parts,
     })
 }
 
@@ -388,6 +398,7 @@ pub(super) fn put(dir: &Path, key: &str, s: &Sample) {
         status: s.status,
         notes: s.notes.clone(),
         segment: s.segment.clone(),
+        parts: s.parts.clone(),
     };
     if let Ok(text) = serde_json::to_string(&x) {
         write_entry(dir, key, text);

@@ -13,10 +13,11 @@ use super::config::{BatchConfig, VelocityMeaning};
 use super::convergence::{window_stats_by, WindowRule, WindowStats};
 use super::files::DirIndex;
 use super::frame::{CfdVec, FrameMap};
-use super::histories::{read_part, Histories};
+use super::histories::Histories;
 use super::judge::{judge, pool_print_spread, status_of, Values};
 use super::sample::{InputFile, RunFormat, Sample, Segment, Status};
 use super::segment::last_segment;
+use super::solvers::read_part;
 use crate::error::{Error, Result};
 use hydrosim::frame::{cross, ForceComponent, Vec3};
 use std::path::Path;
@@ -56,6 +57,7 @@ fn read_run(
         h.seen.extend(part.seen);
         h.notes.extend(part.notes);
         h.centre = h.centre.or(part.centre);
+        h.parts.extend(part.parts);
         h.add(part.comps, &names, &case.path)?;
     }
     if case.files.len() > 1 {
@@ -72,6 +74,29 @@ struct Windows {
     raw: [f64; 6],
     values: Values,
     segment: Segment,
+    /// Each part's window means (CFD frame), over the windows of the totals.
+    parts: Vec<(crate::openfoam::LoadPart, [f64; 6])>,
+}
+
+/// The mean of each part's components over the window the total's component got (its
+/// history shares the total's x).
+fn part_means(
+    parts: &[super::histories::PartHistories],
+    stats: &[Option<WindowStats>; 6],
+) -> Vec<(crate::openfoam::LoadPart, [f64; 6])> {
+    parts
+        .iter()
+        .map(|p| {
+            let means = std::array::from_fn(|c| match (&p.comps[c], stats[c]) {
+                (Some(h), Some(s)) if s.start < h.y.len() => {
+                    let w = &h.y[s.start..(s.start + s.n).min(h.y.len())];
+                    w.iter().sum::<f64>() / w.len().max(1) as f64
+                }
+                _ => 0.0,
+            });
+            (p.part, means)
+        })
+        .collect()
 }
 
 /// The windows of every needed CFD component within the run's last steady segment.
@@ -110,11 +135,13 @@ fn windows(h: &mut Histories, need: [bool; 6], cfg: &BatchConfig, path: &Path) -
         }
         stats[c] = Some(s);
     }
+    let parts = part_means(&h.parts, &stats);
     Ok(Windows {
         stats,
         raw,
         values,
         segment,
+        parts,
     })
 }
 
@@ -134,12 +161,12 @@ fn moment_centre(
     if let Some(c) = printed {
         return Ok(c);
     }
-    if format == RunFormat::ForceReport && has_moments {
+    if format.prints_its_centre() && has_moments {
         let Some(c) = cfg.moments.centre_m else {
             return Err(Error::format(
                 path,
                 None,
-                "its Moments blocks print no 'Moment Center (x y z)' and batch.toml sets no [moments] centre_m: expected one of them (the moments cannot be moved to CO without it)",
+                "its moments carry no centre, no 'Moment Center (x y z)' (a force report) or '# CofR' (OpenFOAM), and batch.toml sets no [moments] centre_m: expected one of them (the moments cannot be moved to CO without it)",
             ));
         };
         notes.push(format!(
@@ -166,6 +193,7 @@ pub(super) fn extract(
         raw,
         values,
         segment,
+        parts,
     } = windows(&mut h, needed_cfd(cfg, frame), cfg, &path)?;
     let verdict = judge(&stats, values, cfg, z_trend);
     // Prints that oscillate beyond the tolerance are bounded per component by their own
@@ -190,6 +218,7 @@ pub(super) fn extract(
     let r_c = frame.point_to_body(CfdVec(centre_cfd));
     let body = to_body(raw, u_raw, r_c, frame, cfg, &path)?;
     let precision = to_body(raw, p_raw, r_c, frame, cfg, &path)?.1;
+    let parts = parts_to_body(parts, r_c, frame, cfg, &path)?;
     let (velocity, rates) = body_motion(dir, &case, cfg, frame)?;
     let measured = std::array::from_fn(|i| cfg.is_measured(ForceComponent::ALL[i]));
     Ok(Sample {
@@ -219,7 +248,28 @@ pub(super) fn extract(
         notes,
         segment,
         origin: None,
+        parts,
     })
+}
+
+/// The parts' window means in the body frame about CO, each moment moved with its part's
+/// own force.
+fn parts_to_body(
+    parts: Vec<(crate::openfoam::LoadPart, [f64; 6])>,
+    r_c: Vec3,
+    frame: &FrameMap,
+    cfg: &BatchConfig,
+    path: &Path,
+) -> Result<Vec<super::sample::LoadParts>> {
+    parts
+        .into_iter()
+        .map(|(part, means)| {
+            Ok(super::sample::LoadParts {
+                part,
+                tau: to_body(means, [0.0; 6], r_c, frame, cfg, path)?.0,
+            })
+        })
+        .collect()
 }
 
 /// The run's body velocity relative to the water (m/s) and rotation rates (rad/s), body

@@ -43,6 +43,17 @@ pub(super) struct Histories {
     pub(super) seen: Vec<String>,
     /// Restarts, truncated rows, continuation files, prints.
     pub(super) notes: Vec<String>,
+    /// The parts of the components (OpenFOAM's pressure, viscous and porous), where given.
+    pub(super) parts: Vec<PartHistories>,
+}
+
+/// One part's histories of the components (x shared with the totals of its file).
+#[derive(Debug)]
+pub(super) struct PartHistories {
+    /// Which part.
+    pub(super) part: crate::openfoam::LoadPart,
+    /// Per CFD component fx .. mz.
+    pub(super) comps: [Option<History>; 6],
 }
 
 impl Histories {
@@ -442,8 +453,8 @@ fn read_report_part(
     Ok((RunFormat::ReportFile, h))
 }
 
-/// Read one file of a run (a report file joined with its continuation files, an XY file
-/// or a force report) into the histories it holds.
+/// Read one Fluent file of a run (a report file joined with its continuation files, an XY
+/// file or a force report) into the histories it holds.
 pub(super) fn read_part(
     dir: &Path,
     path: &Path,

@@ -434,7 +434,7 @@ fn motion_fields(
 }
 
 /// The canonical path and the shown name of each of a row's `files`, each a regular file
-/// inside the batch folder.
+/// (or a folder: an OpenFOAM case, read by `batch::solvers`) inside the batch folder.
 fn regular_files_inside(
     files: &[PathBuf],
     dir: &Path,
@@ -448,11 +448,13 @@ fn regular_files_inside(
         let canon = full.canonicalize().map_err(|_| {
             Error::invalid(path, Some(line), format!("file '{shown}' does not exist"))
         })?;
-        if !canon.starts_with(canon_dir) || !canon.is_file() {
+        if !canon.starts_with(canon_dir) || !(canon.is_file() || canon.is_dir()) {
             return Err(Error::invalid(
                 path,
                 Some(line),
-                format!("file '{shown}' is not a regular file inside the batch folder"),
+                format!(
+                    "file '{shown}' is not a regular file (or an OpenFOAM case folder) inside the batch folder"
+                ),
             ));
         }
         canons.push((canon, shown));

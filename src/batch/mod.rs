@@ -19,6 +19,7 @@ pub mod manifest;
 pub mod motion;
 mod sample;
 mod segment;
+mod solvers;
 pub mod table;
 
 use crate::error::{Error, Result};
@@ -28,7 +29,7 @@ use hydrosim::frame::ForceComponent;
 use hydrosim::hull::Hull;
 use manifest::{Case, CaseKey};
 use sample::hash_file;
-pub use sample::{sha256_hex, InputFile, RunFormat, Sample, Segment, Status, StepFound};
+pub use sample::{sha256_hex, InputFile, LoadParts, RunFormat, Sample, Segment, Status, StepFound};
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 

@@ -20,20 +20,74 @@ pub enum RunFormat {
     ForceReport,
     /// An XY-plot file.
     Xy,
+    /// OpenFOAM forces (`forces.dat`, or `force.dat` and `moment.dat`), a file or a case's
+    /// `postProcessing/<object>/` folder.
+    OpenFoamForces,
+    /// OpenFOAM force coefficients (`forceCoeffs.dat`, `coefficient.dat`).
+    OpenFoamCoefficients,
+    /// A STAR-CCM+ monitor or plot export (a history).
+    StarMonitors,
+    /// A STAR-CCM+ report summary (one value per report).
+    StarSummary,
 }
 
 impl RunFormat {
     /// All formats, in the order the summary counts them.
-    pub const ALL: [RunFormat; 3] = [RunFormat::ReportFile, RunFormat::ForceReport, RunFormat::Xy];
+    pub const ALL: [RunFormat; 7] = [
+        RunFormat::ReportFile,
+        RunFormat::ForceReport,
+        RunFormat::Xy,
+        RunFormat::OpenFoamForces,
+        RunFormat::OpenFoamCoefficients,
+        RunFormat::StarMonitors,
+        RunFormat::StarSummary,
+    ];
 
-    /// `report-file`, `force-report` or `xy`, as in the samples table.
+    /// `report-file`, `force-report`, `xy`, `openfoam-forces`, `openfoam-coefficients`,
+    /// `star-monitors` or `star-summary`, as in the samples table.
     pub fn name(self) -> &'static str {
         match self {
             RunFormat::ReportFile => "report-file",
             RunFormat::ForceReport => "force-report",
             RunFormat::Xy => "xy",
+            RunFormat::OpenFoamForces => "openfoam-forces",
+            RunFormat::OpenFoamCoefficients => "openfoam-coefficients",
+            RunFormat::StarMonitors => "star-monitors",
+            RunFormat::StarSummary => "star-summary",
         }
     }
+
+    /// The format in the words of the ingest summary (plural).
+    pub fn described(self) -> &'static str {
+        match self {
+            RunFormat::ReportFile => "report files",
+            RunFormat::ForceReport => "force reports",
+            RunFormat::Xy => "XY files",
+            RunFormat::OpenFoamForces => "OpenFOAM force histories",
+            RunFormat::OpenFoamCoefficients => "OpenFOAM coefficient histories",
+            RunFormat::StarMonitors => "STAR-CCM+ monitor exports",
+            RunFormat::StarSummary => "STAR-CCM+ report summaries",
+        }
+    }
+
+    /// A file whose moments always carry their centre (a force report's `Moment Center`,
+    /// OpenFOAM's `CofR`): one without it is taken with `[moments] centre_m` only.
+    pub fn prints_its_centre(self) -> bool {
+        matches!(
+            self,
+            RunFormat::ForceReport | RunFormat::OpenFoamForces | RunFormat::OpenFoamCoefficients
+        )
+    }
+}
+
+/// A part of a run's converged loads (OpenFOAM's pressure, viscous or porous part).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LoadParts {
+    /// Which part.
+    pub part: crate::openfoam::LoadPart,
+    /// Its `[X Y Z K M N]` over the same window as the totals, N and N m, body frame about
+    /// CO (the moments moved with the part's own force); 0 where not measured.
+    pub tau: [f64; 6],
 }
 
 /// How a run's convergence came out.
@@ -173,6 +227,9 @@ pub struct Sample {
     /// file: set by a refit, which fits runs of several batches together (`None`: a plain
     /// fit's run, or a point of the refit chain's first batch).
     pub origin: Option<hydrosim::coefficients::PointOrigin>,
+    /// The parts of the converged loads where the files give them (OpenFOAM: pressure,
+    /// viscous, porous), in the order written; empty otherwise. The totals are fitted.
+    pub parts: Vec<LoadParts>,
 }
 
 impl Sample {
@@ -182,7 +239,7 @@ impl Sample {
     pub fn uncertainty_basis(&self) -> UncertaintyBasis {
         match (self.status, self.format) {
             (Status::Unchecked, _) => UncertaintyBasis::Bound,
-            (_, RunFormat::ForceReport) => UncertaintyBasis::Prints,
+            (_, RunFormat::ForceReport | RunFormat::StarSummary) => UncertaintyBasis::Prints,
             _ => UncertaintyBasis::History,
         }
     }

@@ -46,6 +46,7 @@ pub fn samples_frame(samples: &[Sample]) -> PolarsResult<DataFrame> {
     for (i, n) in hydrosim::frame::FORCE_NAMES.iter().enumerate() {
         cols.push(real(s, &format!("u_{n}"), |x| x.uncertainty[i]));
     }
+    push_parts(s, &mut cols);
     cols.push(text(s, "status", |x| x.status.name().into()));
     cols.push(text(s, "format", |x| x.format.name().into()));
     cols.push(real(s, "rel_half_range", |x| x.rel_half_range));
@@ -79,6 +80,27 @@ pub fn samples_frame(samples: &[Sample]) -> PolarsResult<DataFrame> {
         sums.join(";")
     }));
     DataFrame::new_infer_height(cols)
+}
+
+/// The parts' columns `X_pressure` .. `N_porous` (N, N m, body frame about CO), only when a
+/// run has parts (OpenFOAM); empty for a run without that part.
+fn push_parts(s: &[Sample], cols: &mut Vec<Column>) {
+    let mut parts: Vec<crate::openfoam::LoadPart> = s
+        .iter()
+        .flat_map(|x| x.parts.iter().map(|p| p.part))
+        .collect();
+    parts.sort();
+    parts.dedup();
+    for part in parts {
+        for (i, n) in hydrosim::frame::FORCE_NAMES.iter().enumerate() {
+            cols.push(Column::new(
+                format!("{n}_{}", part.name()).into(),
+                s.iter()
+                    .map(|x| x.parts.iter().find(|p| p.part == part).map(|p| p.tau[i]))
+                    .collect::<Vec<Option<f64>>>(),
+            ));
+        }
+    }
 }
 
 /// A column of floats, one per sample.

@@ -32,13 +32,17 @@ pub fn summary(b: &Batch) -> String {
     let mut s = String::new();
     let n = b.samples.len();
     let count = |f: RunFormat| b.samples.iter().filter(|x| x.format == f).count();
+    // Fluent's three formats always, the other solvers' where the batch has them.
+    let formats: Vec<String> = RunFormat::ALL
+        .iter()
+        .filter(|&&f| f as usize <= RunFormat::Xy as usize || count(f) > 0)
+        .map(|&f| format!("{} {}", count(f), f.described()))
+        .collect();
     let _ = writeln!(
         s,
-        "batch {}: {n} runs read ({} report files, {} force reports, {} XY files)",
+        "batch {}: {n} runs read ({})",
         b.dir.display(),
-        count(RunFormat::ReportFile),
-        count(RunFormat::ForceReport),
-        count(RunFormat::Xy)
+        formats.join(", ")
     );
     let _ = writeln!(
         s,
@@ -88,6 +92,7 @@ pub fn summary(b: &Batch) -> String {
             x.status == Status::Converged
                 && !x.notes.is_empty()
                 && x.format != RunFormat::ForceReport
+                && x.format != RunFormat::StarSummary
         })
         .collect();
     if !noted.is_empty() {

@@ -148,6 +148,7 @@ fn sample_of(
         notes: vec![format!("point of {} (batch {batch})", path.display())],
         segment: Default::default(),
         origin: p.origin.cloned(),
+        parts: Vec::new(),
     }
 }
 

@@ -228,6 +228,13 @@ pub fn rudder_figure(file: &CoefficientFile, axis: VelocityAxis, path: &Path) ->
             angles.first().copied().unwrap_or(-10.0),
             angles.last().copied().unwrap_or(0.0),
         );
+        // One rudder angle: a degree each side, so that the directions' bars (drawn 0.1
+        // degree either side of it) stay on the plot.
+        let (a0, a1) = if a1 - a0 < 1.0 {
+            (a0 - 1.0, a1 + 1.0)
+        } else {
+            (a0, a1)
+        };
         for term in 0..2 {
             for i in 0..6 {
                 let cell = &cells[term * 6 + i];

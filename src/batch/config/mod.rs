@@ -2,16 +2,20 @@
 //! only `cases.csv` and the run files is complete.
 
 use super::convergence::WindowRule;
-use super::frame::{axis_index, CfdAxis, FrameMap};
+use super::frame::{axis_index, FrameMap};
 use crate::error::{Error, Result};
 use crate::fit::config::FitConfig;
-use hydrosim::frame::{Direction, ForceComponent, Vec3};
+use hydrosim::frame::{ForceComponent, Vec3};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 mod added_mass;
+mod grid;
+mod openfoam;
 mod refit;
 pub use added_mass::AddedMassConfig;
+pub use grid::GridConfig;
+pub use openfoam::OpenFoamConfig;
 pub use refit::{RefitConfig, ReplacePolicy};
 
 /// What the manifest's `axis` and `direction` describe.
@@ -69,6 +73,8 @@ pub struct BatchConfig {
     pub refit: RefitConfig,
     /// The rudder's planform, for the factors of the rudder model the runs cannot give.
     pub rudder: hydrosim::coefficients::rudder_model::RudderGeometry,
+    /// OpenFOAM runs: the force object to read and the coefficient files' reference values.
+    pub openfoam: OpenFoamConfig,
 }
 
 impl Default for BatchConfig {
@@ -87,6 +93,7 @@ impl Default for BatchConfig {
             added_mass: AddedMassConfig::default(),
             refit: RefitConfig::default(),
             rudder: Default::default(),
+            openfoam: OpenFoamConfig::default(),
         }
     }
 }
@@ -224,34 +231,6 @@ pub struct ForcesConfig {
     pub print: PrintChoice,
 }
 
-/// `[grid]`: the expected runs. Default: the report's campaign, 4 x 3 x 2 x 5 = 120 runs.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct GridConfig {
-    /// Rudder angles, degrees.
-    pub rudder_deg: Vec<f64>,
-    /// Inflow axes (CFD frame): `x`, `y`, `z`.
-    pub axes: Vec<CfdAxis>,
-    /// Directions: `+`, `-`.
-    pub directions: Vec<Direction>,
-    /// Speeds, m/s.
-    pub speeds_mps: Vec<f64>,
-    /// Accept a batch with missing runs (default false: missing runs are an error).
-    pub allow_partial: bool,
-}
-
-impl Default for GridConfig {
-    fn default() -> Self {
-        GridConfig {
-            rudder_deg: vec![0.0, -5.0, -7.5, -10.0],
-            axes: vec![CfdAxis::X, CfdAxis::Y, CfdAxis::Z],
-            directions: vec![Direction::Positive, Direction::Negative],
-            speeds_mps: vec![0.3, 0.6, 0.9, 1.2, 1.5],
-            allow_partial: false,
-        }
-    }
-}
-
 impl BatchConfig {
     /// Whether body component `c` is measured by the batch's runs.
     pub fn is_measured(&self, c: ForceComponent) -> bool {
@@ -298,6 +277,9 @@ impl BatchConfig {
             return bad(m);
         }
         if let Err(m) = self.rudder.check() {
+            return bad(m);
+        }
+        if let Err(m) = self.openfoam.check() {
             return bad(m);
         }
         self.frame_map(path)?;
@@ -350,14 +332,8 @@ impl BatchConfig {
                 "convergence.min_samples and force_report_prints must be at least 2".into(),
             );
         }
-        if self
-            .grid
-            .speeds_mps
-            .iter()
-            .any(|s| !(s.is_finite() && *s > 0.0))
-            || self.grid.rudder_deg.iter().any(|r| !r.is_finite())
-        {
-            return bad("grid: speeds must be positive and rudder angles finite".into());
+        if let Err(m) = self.grid.check() {
+            return bad(m);
         }
         Ok(())
     }
