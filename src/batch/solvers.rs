@@ -137,22 +137,26 @@ fn read_openfoam(
         ));
     }
     let x: Arc<[f64]> = fh.time[start..].into();
-    let history = |y: &Vec<f64>| History {
-        x: x.clone(),
-        y: y[start..].to_vec(),
-        file,
-        flow_time: true,
-        ..History::default()
+    // The columns are moved into the histories, the initial rows drained in place.
+    let history = |mut y: Vec<f64>| {
+        y.drain(..start);
+        History {
+            x: x.clone(),
+            y,
+            file,
+            flow_time: true,
+            ..History::default()
+        }
     };
-    for (c, t) in fh.totals.iter().enumerate() {
+    for (c, t) in fh.totals.into_iter().enumerate() {
         if let Some(y) = t {
             h.comps[c] = Some(history(y));
             h.seen.push(format!("total {}", COMPONENTS[c]));
         }
     }
-    for (part, comps) in &fh.parts {
-        let comps: [Option<History>; 6] = std::array::from_fn(|c| comps[c].as_ref().map(&history));
-        h.parts.push(PartHistories { part: *part, comps });
+    for (part, comps) in fh.parts {
+        let comps = comps.map(|y| y.map(history));
+        h.parts.push(PartHistories { part, comps });
     }
     Ok((format, h))
 }

@@ -339,8 +339,9 @@ pub fn history(
     })
 }
 
-/// The grouped layout: totals are the sum of the parts.
-fn grouped_history(f: FoamFile) -> FoamHistory {
+/// The grouped layout: totals are the sum of the parts (the parts' columns moved, not
+/// copied).
+fn grouped_history(mut f: FoamFile) -> FoamHistory {
     let Layout::Grouped { parts } = &f.layout else {
         unreachable!("grouped_history takes the grouped layout")
     };
@@ -351,7 +352,7 @@ fn grouped_history(f: FoamFile) -> FoamHistory {
     for (k, &part) in parts.iter().enumerate() {
         let comps: [Option<Vec<f64>>; 6] = std::array::from_fn(|c| {
             let (kind, axis) = (c / 3, c % 3);
-            Some(f.values[kind * 3 * np + 3 * k + axis].clone())
+            Some(std::mem::take(&mut f.values[kind * 3 * np + 3 * k + axis]))
         });
         out_parts.push((part, comps));
     }
@@ -368,10 +369,10 @@ fn grouped_history(f: FoamFile) -> FoamHistory {
         *t = Some(v);
     }
     FoamHistory {
-        time: f.time.clone(),
+        centre: f.header.centre(),
+        time: f.time,
         totals,
         parts: out_parts,
-        centre: f.header.centre(),
         notes: Vec::new(),
     }
 }

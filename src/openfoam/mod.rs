@@ -19,7 +19,7 @@ pub mod coefficients;
 mod names;
 mod rows;
 
-use crate::error::{text_from_bytes, Error, ErrorKind, Result};
+use crate::error::{Error, ErrorKind, Result};
 use std::path::Path;
 
 /// A part of a force or moment that OpenFOAM writes apart.
@@ -416,7 +416,13 @@ fn parse_header(text: &str, path: &Path) -> Result<(Header, Layout, usize)> {
 
 /// Parse an OpenFOAM force-output file from its bytes (binary content refused).
 pub fn parse_bytes(bytes: &[u8], path: &Path) -> Result<FoamFile> {
-    parse(&text_from_bytes(bytes, path)?, path)
+    // The text is read in place: a history of 10^6 rows is not copied.
+    let binary = || Error::new(path, None, ErrorKind::Binary);
+    if bytes.contains(&0) {
+        return Err(binary());
+    }
+    let text = std::str::from_utf8(bytes).map_err(|_| binary())?;
+    parse(text.strip_prefix('\u{feff}').unwrap_or(text), path)
 }
 
 /// Parse an OpenFOAM force-output file.

@@ -62,7 +62,7 @@ pub(super) fn parse_rows(
     path: &Path,
 ) -> Result<Rows> {
     let mut rows = Rows {
-        time: Vec::with_capacity(text.len() / (16 * (columns + 1)) + 1),
+        time: Vec::new(),
         values: vec![Vec::new(); columns],
         truncated_line: None,
         duplicates: 0,
@@ -103,6 +103,15 @@ pub(super) fn parse_rows(
             }
             pending = Some((ln, e, true));
             continue;
+        }
+        if rows.time.is_empty() {
+            // The rows the text holds if they are about as long as this one (2 % more).
+            let est = text.len() / (raw.len() + 1);
+            let est = est + est / 50 + 16;
+            rows.time.reserve(est);
+            for v in &mut rows.values {
+                v.reserve(est);
+            }
         }
         push_row(&mut rows, &buf);
     }
