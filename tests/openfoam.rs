@@ -84,8 +84,9 @@ fn a_real_openfoam_sphere_series_fits_its_least_squares_and_the_physics_bounds()
     assert!((l - lw).abs() < 0.5 * se[0] && (q - qw).abs() < 0.5 * se[1]);
     // Physics: the linear term lies between Stokes's drag in an unbounded fluid, 3 pi mu d,
     // and the same in the case's 0.3 m square duct (Haberman & Sayre's creeping-flow wall
-    // factor at the equal-area diameter ratio 0.295: 2.33); the runs' Reynolds numbers
-    // (10 to 80) take the wall effect down from that bound.
+    // factor at the equal-area diameter ratio 0.295: 2.33, for no-slip walls; the case's
+    // slip walls confine less, so it bounds from above); the runs' Reynolds numbers (10 to
+    // 80) take the wall effect down from that bound.
     let (rho, nu, d) = (1000.0, 1e-6, 0.1);
     let stokes = 3.0 * std::f64::consts::PI * rho * nu * d;
     let lambda = d / (0.3 * 2.0 / std::f64::consts::PI.sqrt());

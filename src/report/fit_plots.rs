@@ -219,22 +219,27 @@ pub fn overview_figure(file: &CoefficientFile, rudder_deg: f64, path: &Path) -> 
     )
 }
 
+/// The rudder-angle axis of the coefficients' plot, degrees: the angles' range, or a degree
+/// each side of a single angle, so that the directions' bars (drawn 0.1 degree either side)
+/// stay on the plot.
+fn rudder_axis(angles: &[f64]) -> (f64, f64) {
+    let (a0, a1) = (
+        angles.first().copied().unwrap_or(-10.0),
+        angles.last().copied().unwrap_or(0.0),
+    );
+    if a1 - a0 < 1.0 {
+        (a0 - 1.0, a1 + 1.0)
+    } else {
+        (a0, a1)
+    }
+}
+
 /// Every coefficient of one axis against the rudder angle, with +-1 standard error bars.
 pub fn rudder_figure(file: &CoefficientFile, axis: VelocityAxis, path: &Path) -> Result<PathBuf> {
     super::figure(path, (1800, 1000), &format!("coefficients from velocity {axis} against the rudder angle, +-1 se (blue: {axis} > 0, red: {axis} < 0)"), 24, |root| {
         let cells = root.split_evenly((2, 6));
         let angles = file.rudder_angles();
-        let (a0, a1) = (
-            angles.first().copied().unwrap_or(-10.0),
-            angles.last().copied().unwrap_or(0.0),
-        );
-        // One rudder angle: a degree each side, so that the directions' bars (drawn 0.1
-        // degree either side of it) stay on the plot.
-        let (a0, a1) = if a1 - a0 < 1.0 {
-            (a0 - 1.0, a1 + 1.0)
-        } else {
-            (a0, a1)
-        };
+        let (a0, a1) = rudder_axis(&angles);
         for term in 0..2 {
             for i in 0..6 {
                 let cell = &cells[term * 6 + i];
