@@ -64,36 +64,67 @@ fn module_of(rel: &Path) -> Vec<String> {
     parts
 }
 
-/// The code of a file without comments, string literals and its test modules.
+/// The code of a file without comments, string literals and its test items: each
+/// `#[cfg(test)]` item (a `mod tests;` line or a braced module, function or block) is left
+/// out up to its end, and the code after it is read again (production code below a test
+/// module is checked like the rest).
 fn code_of(text: &str) -> String {
     let mut out = String::new();
-    let mut in_tests = false;
+    // Inside a test item: `Some(depth)` of its braces (0 before its first `{`).
+    let mut skipping: Option<i64> = None;
+    let mut opened = false;
     for line in text.lines() {
         let t = line.trim_start();
-        if t.starts_with("#[cfg(test)]") {
-            in_tests = true;
+        let code = without_comments_and_strings(line);
+        if skipping.is_none() && t.starts_with("#[cfg(test)]") {
+            skipping = Some(0);
+            opened = false;
+            // The attribute may share its line with the item.
+            let rest = code.trim_start().trim_start_matches("#[cfg(test)]");
+            if rest.trim().is_empty() {
+                continue;
+            }
         }
-        if in_tests {
+        if let Some(depth) = skipping.as_mut() {
+            for ch in code.chars() {
+                match ch {
+                    '{' => {
+                        *depth += 1;
+                        opened = true;
+                    }
+                    '}' => *depth -= 1,
+                    _ => {}
+                }
+            }
+            let ends = (opened && *depth <= 0) || (!opened && code.contains(';'));
+            if ends {
+                skipping = None;
+            }
             continue;
-        }
-        let mut code = String::new();
-        let mut in_str = false;
-        let mut prev = ' ';
-        for (k, ch) in line.char_indices() {
-            if !in_str && line[k..].starts_with("//") {
-                break;
-            }
-            if ch == '"' && prev != '\\' {
-                in_str = !in_str;
-            } else if !in_str {
-                code.push(ch);
-            }
-            prev = ch;
         }
         out.push_str(&code);
         out.push('\n');
     }
     out
+}
+
+/// A line without its `//` comment and the insides of its string literals.
+fn without_comments_and_strings(line: &str) -> String {
+    let mut code = String::new();
+    let mut in_str = false;
+    let mut prev = ' ';
+    for (k, ch) in line.char_indices() {
+        if !in_str && line[k..].starts_with("//") {
+            break;
+        }
+        if ch == '"' && prev != '\\' {
+            in_str = !in_str;
+        } else if !in_str {
+            code.push(ch);
+        }
+        prev = ch;
+    }
+    code
 }
 
 /// Every path the code names that starts with `crate`, `super`, `self` or one of
@@ -333,8 +364,18 @@ fn the_import_check_catches_a_forbidden_use() {
         "use crate::error::Error;\nuse hydrosim::coefficients::CoefficientFile;\n",
         "// use crate::batch::Batch;\nconst S: &str = \"crate::batch::Batch\";\n",
         "#[cfg(test)]\nmod tests { use crate::batch::Batch; }\n",
+        "#[cfg(test)]\nmod tests;\n",
+        "#[cfg(test)]\nmod tests {\n    fn f() {\n        let _ = crate::batch::Batch::default();\n    }\n}\n",
     ] {
         assert!(violations(rel, text, &table).is_empty(), "{text}");
+    }
+    // The blind spot of a check that stopped at the first test module: code after it.
+    for text in [
+        "#[cfg(test)]\nmod tests { }\nuse crate::batch::Batch;\n",
+        "#[cfg(test)]\nmod tests;\nfn g() -> crate::batch::Batch { todo!() }\n",
+        "#[cfg(test)]\nmod tests {\n    fn f() {}\n}\n\npub fn h(_: &crate::batch::Batch) {}\n",
+    ] {
+        assert!(!violations(rel, text, &table).is_empty(), "{text}");
     }
 }
 
