@@ -18,6 +18,7 @@ pub mod diff;
 pub mod error;
 pub mod export;
 pub mod fit;
+pub mod fit_config;
 pub mod fluent;
 pub mod io;
 pub mod manoeuvres;

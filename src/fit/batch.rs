@@ -2,11 +2,11 @@
 //! direction), every series fitted, the noise model alternated with the weighted fits, and
 //! sets without data in one direction borrowed from the other.
 
-use super::config::{FitConfig, Weighting, ZeroTerm};
 use super::noise::{alternate, KnownNoise, Residual};
 use super::series::{fit_series_weighted, Term};
 use crate::batch::{Batch, Sample, Status};
 use crate::error::{Error, Result};
+use crate::fit_config::{FitConfig, Weighting, ZeroTerm};
 use hydrosim::coefficients::{
     DampingSet, FittedSet, NoiseModel, PointOrigin, PointRecord, SetSource, TermStats,
     UncertaintyBasis,

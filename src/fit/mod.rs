@@ -23,7 +23,6 @@
 pub mod assemble;
 pub mod batch;
 pub mod cache;
-pub mod config;
 pub mod estimate;
 pub mod manoeuvring;
 pub mod noise;
@@ -31,8 +30,8 @@ pub mod report;
 pub mod rudder;
 pub mod series;
 
+pub use crate::fit_config::{FitConfig, QuadraticTerms, Weighting};
 pub use assemble::{fit_batch, write_coefficients};
 pub use batch::FitSummary;
-pub use config::{FitConfig, QuadraticTerms, Weighting};
 pub use noise::{alternate, estimate_noise, KnownNoise, Residual};
 pub use series::{fit_series, fit_series_weighted, SeriesFit, Term};

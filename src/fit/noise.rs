@@ -339,8 +339,8 @@ fn nelder_mead(f: &dyn Fn(&[f64]) -> f64, x0: Vec<f64>, step: f64) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fit::config::FitConfig;
     use crate::fit::series::{fit_series_weighted, Term};
+    use crate::fit_config::FitConfig;
 
     /// A small deterministic normal generator (xorshift64* and Box-Muller), independent of
     /// the synthetic batch's.

@@ -345,8 +345,11 @@ fn borrowed_section(f: &CoefficientFile) -> String {
 /// The fit's word on the rudder's sign: which way the rudder sets turn the bow for a
 /// positive angle (the yaw moment of the forward-surge sets against rudder 0), checked
 /// against what `batch.toml` declares (`[fit] rudder_turns_bow`), if it does.
-pub fn rudder_sign_note(f: &CoefficientFile, declared: Option<super::config::BowSide>) -> String {
-    use super::config::BowSide;
+pub fn rudder_sign_note(
+    f: &CoefficientFile,
+    declared: Option<crate::fit_config::BowSide>,
+) -> String {
+    use crate::fit_config::BowSide;
     let sign = f.rudder_sign();
     let name = |s: BowSide| match s {
         BowSide::Starboard => "starboard",

@@ -3,12 +3,12 @@
 //! (ordinary, or iteratively reweighted with a known noise model), the dissipativity
 //! constraint of a diagonal term and the statistics written to the file.
 
-use super::config::FitConfig;
 use super::estimate::inference::Verdict;
 use super::estimate::loo::{self, KnownModel};
 use super::estimate::mixture::{self, OutlierPrior};
 use super::estimate::{self, constraints, Estimate, PointCovariance};
 use super::noise::{KnownNoise, Residual};
+use crate::fit_config::FitConfig;
 use hydrosim::coefficients::{DroppedPoint, OutlierAmbiguity, TermStats};
 
 /// What a series' term is, which decides how it is fitted.

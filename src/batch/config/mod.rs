@@ -4,7 +4,7 @@
 use super::convergence::WindowRule;
 use super::frame::{axis_index, FrameMap};
 use crate::error::{Error, Result};
-use crate::fit::config::FitConfig;
+use crate::fit_config::FitConfig;
 use hydrosim::frame::{ForceComponent, Vec3};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -423,7 +423,7 @@ impl BatchConfig {
 /// CFD campaign, and a larger value would leave every set unfitted.
 pub const MAX_MIN_POINTS: usize = 1000;
 
-fn validate_fit(f: &crate::fit::config::FitConfig, path: &Path) -> Result<()> {
+fn validate_fit(f: &crate::fit_config::FitConfig, path: &Path) -> Result<()> {
     let bad = |m: String| Err(Error::invalid(path, None, m));
     for (key, a) in [
         ("fit.outlier_alpha", f.outlier_alpha),

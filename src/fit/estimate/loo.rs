@@ -16,7 +16,7 @@
 
 use super::inference::nested_p;
 use super::{dot, quadratic_form, variance_scale, Estimate};
-use crate::fit::config::FitConfig;
+use crate::fit_config::FitConfig;
 use crate::stats as dist;
 
 /// The fit of all the active points but one.

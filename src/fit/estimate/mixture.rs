@@ -20,7 +20,7 @@
 //! the outlier choice does not settle.
 
 use super::loo::{drop_test, KnownModel, Series};
-use crate::fit::config::FitConfig;
+use crate::fit_config::FitConfig;
 
 /// The contaminated-normal prior of the outliers.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -32,12 +32,12 @@ pub mod prime;
 pub mod report;
 mod series;
 
-use super::config::QuadraticTerms;
 use crate::batch::Batch;
 use crate::fit::estimate::inference::{nested_p, verdict};
 use crate::fit::estimate::loo::{self, KnownModel};
 use crate::fit::estimate::mixture::{self, Ambiguity, OutlierPrior};
 use crate::fit::estimate::Estimate;
+use crate::fit_config::QuadraticTerms;
 use hydrosim::coefficients::manoeuvring::{
     DerivativeFit, DroppedRun, Manoeuvring, ManoeuvringPoint, ModelForm, Plane, PlaneFit,
     Regressor, RunAmbiguity, TermTest,

@@ -4,9 +4,9 @@
 //! prediction's shared error as the low-rank part of the points' covariance.
 
 use super::prediction::Gradient;
-use crate::fit::config::FitConfig;
 use crate::fit::estimate::loo;
 use crate::fit::estimate::{self, Estimate, PointCovariance};
+use crate::fit_config::FitConfig;
 use hydrosim::coefficients::manoeuvring::{ManoeuvringPoint, Regressor};
 use hydrosim::coefficients::NoiseModel;
 use hydrosim::frame::ForceComponent;

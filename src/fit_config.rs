@@ -1,4 +1,5 @@
-//! `[fit]` of `batch.toml`: the settings of the coefficient fits, owned by the fit.
+//! `[fit]` of `batch.toml`: the settings of the coefficient fits. A leaf: `batch` parses it with
+//! the rest of `batch.toml` and `fit` reads it, so `batch` does not import `fit`.
 
 use hydrosim::frame::{ForceComponent, VelocityAxis};
 use serde::{Deserialize, Serialize};
