@@ -75,6 +75,7 @@ fn trial(seed: u64) -> (usize, Vec<String>, Vec<String>) {
 /// unchanged term, 5 of them from a gross error of one fit (|z| 12 to 32 against the truth);
 /// now 5 of 50 (|z| 3.8 to 4.9), within the family-wise level.
 #[test]
+#[ignore = "statistical suite: cargo test --release --workspace -- --ignored"]
 fn diff_flags_exactly_the_terms_whose_truth_changed_over_fifty_pairs_of_campaigns() {
     let seeds: Vec<u64> = (2000..2050).collect();
     let results: Vec<(usize, Vec<String>, Vec<String>)> = std::thread::scope(|scope| {

@@ -39,6 +39,7 @@ fn dropped(f: &CoefficientFile) -> BTreeSet<String> {
 }
 
 #[test]
+#[ignore = "statistical suite: cargo test --release --workspace -- --ignored"]
 fn combined_runs_give_the_lift_derivatives_within_3_percent_with_calibrated_errors() {
     let mut z = Vec::new();
     let mut worst_lift: f64 = 0.0;
@@ -442,9 +443,9 @@ fn a_coefficient_file_whose_positive_rudder_turns_to_port_flies_every_zig_zag() 
 /// noise seeds of the realistic campaign (seeds 3000 to 3049, combined-motion runs
 /// included), each flown through the standard manoeuvres: every one runs to completion, the
 /// zig-zags reach their overshoots and the rudder turns the robot in every turning circle.
-/// About two minutes on two cores, so not in the default run.
+/// About two and a half minutes on two cores: a statistical suite, not in the default run.
 #[test]
-#[ignore]
+#[ignore = "statistical suite: cargo test --release --workspace -- --ignored"]
 fn fifty_independently_fitted_files_fly_every_standard_manoeuvre() {
     let root = crate::root();
     let scenario =

@@ -270,6 +270,7 @@ fn assert_fifty_calibrated(what: &str, seeds: &[u64], results: &[Campaign]) {
 }
 
 #[test]
+#[ignore = "statistical suite: cargo test --release --workspace -- --ignored"]
 fn fifty_realistic_campaigns_from_one_truth_leave_out_only_drifting_runs_and_stay_calibrated() {
     // Fifty independent seeds of the realistic campaign (runs stopped while their start-up
     // oscillation is still visible, drifting runs, outliers): a failure in one batch of
@@ -289,6 +290,7 @@ fn fifty_realistic_campaigns_from_one_truth_leave_out_only_drifting_runs_and_sta
 /// Before the oscillations were fitted and the outlier choices weighed, the largest |z| was
 /// 16 and 5 terms were beyond 5.5.
 #[test]
+#[ignore = "statistical suite: cargo test --release --workspace -- --ignored"]
 fn fifty_campaigns_with_single_prints_use_their_runs_and_stay_calibrated() {
     fn make(seed: u64) -> SynthOptions {
         let mut o = SynthOptions::realistic(seed);

@@ -150,6 +150,7 @@ fn the_example_rudder_fit_gives_the_linear_law_at_each_angle() {
 /// with the MMG rudder: every fitted rudder coefficient against its closed form, within 2
 /// standard errors for at least 93 %, the largest |z| under 5.5.
 #[test]
+#[ignore = "statistical suite: cargo test --release --workspace -- --ignored"]
 fn fifty_realistic_campaigns_with_an_mmg_rudder_stay_calibrated() {
     let m = mmg_truth();
     let seeds: Vec<u64> = (3000..3050).collect();

@@ -106,6 +106,7 @@ fn ratios_against_fifty_fits() -> Vec<[f64; 2]> {
 /// one calibrated fit in twelve falls below 0.75), so the median of the five single-fit ratios
 /// is held to it (0.949 when written).
 #[test]
+#[ignore = "statistical suite: cargo test --release --workspace -- --ignored"]
 fn the_monte_carlo_spread_from_one_fit_is_the_spread_of_fifty_fits_from_one_truth() {
     let r = ratios_against_fifty_fits();
     for (i, r) in r.iter().enumerate() {
@@ -183,6 +184,7 @@ fn fit_rows(dir: &std::path::Path, header: &str, rows: &[String]) -> Coefficient
 /// refit. The Monte Carlos share their seed (common random numbers), so the comparison is
 /// not swamped by sampling noise.
 #[test]
+#[ignore = "statistical suite: cargo test --release --workspace -- --ignored"]
 fn the_top_ranked_missing_run_shrinks_the_spread_most_and_as_predicted() {
     use hydrofit::validate::next_runs::{self, Candidate};
     use hydrofit::validate::sensitivity;
