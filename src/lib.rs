@@ -1,15 +1,16 @@
 //! # hydrofit — from CFD exports to trustworthy hydrodynamic coefficients
 //!
-//! The data pipeline around [`hydrosim`]: it reads a batch of ANSYS Fluent force/moment
-//! exports ([`fluent`]), reduces every run to a converged body-frame force and moment with
-//! convergence diagnostics ([`batch`]), fits linear + quadratic damping with outlier
-//! rejection and constraints ([`fit`]), tabulates and cross-checks buoyancy ([`tables`]),
-//! runs scenarios ([`simulate`]) and draws plots ([`report`]). [`synth`] makes a synthetic
-//! batch in real Fluent formats from a documented ground truth.
+//! The data pipeline around [`hydrosim`]: it reads a batch of force/moment exports from
+//! ANSYS Fluent ([`fluent`]), OpenFOAM ([`openfoam`]) and STAR-CCM+ ([`starccm`]), reduces
+//! every run to a converged body-frame force and moment with convergence diagnostics
+//! ([`batch`]), fits linear + quadratic damping with outlier rejection and constraints
+//! ([`fit`]), tabulates and cross-checks buoyancy ([`tables`]), runs scenarios
+//! ([`simulate`]) and draws plots ([`report`]). [`synth`] makes a synthetic batch in real
+//! Fluent formats from a documented ground truth.
 //!
-//! Data flows one way: `fluent -> batch -> fit -> coefficients -> simulate -> report`, and
-//! `hull -> hydrostatics -> tables -> simulate`. Conventions (SNAME body frame, SI units,
-//! degrees only in files) are those of `hydrosim`'s crate doc.
+//! Data flows one way: `fluent | openfoam | starccm -> batch -> fit -> coefficients ->
+//! simulate -> report`, and `hull -> hydrostatics -> tables -> simulate`. Conventions
+//! (SNAME body frame, SI units, degrees only in files) are those of `hydrosim`'s crate doc.
 #![warn(missing_docs)]
 
 pub mod batch;
