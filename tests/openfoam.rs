@@ -374,17 +374,14 @@ fn coefficients_of_either_order_give_the_forces_of_the_same_run() {
              # lRef : {l_ref}\n# Aref : {a_ref}\n# CofR : (0 0 0)\n#\n# Time {order}\n"
         )
     };
+    // The coefficients of a row: forces over q A, moments over q A lRef.
+    let coeffs = |v: &[f64; 6]| -> [f64; 6] {
+        std::array::from_fn(|k| v[k] / if k < 3 { qa } else { qa * l_ref })
+    };
     let v2006 = hist.iter().fold(
         head("Cd Cs Cl CmRoll CmPitch CmYaw Cd(f) Cd(r) Cs(f) Cs(r) Cl(f) Cl(r)"),
         |mut s, (t, v)| {
-            let c = [
-                v[0] / qa,
-                v[1] / qa,
-                v[2] / qa,
-                v[3] / (qa * l_ref),
-                v[4] / (qa * l_ref),
-                v[5] / (qa * l_ref),
-            ];
+            let c = coeffs(v);
             s.push_str(&format!(
                 "{t} {:e} {:e} {:e} {:e} {:e} {:e} 0 0 0 0 0 0\n",
                 c[0], c[1], c[2], c[3], c[4], c[5]
@@ -395,14 +392,7 @@ fn coefficients_of_either_order_give_the_forces_of_the_same_run() {
     let v2312 = hist.iter().fold(
         head("Cd Cd(f) Cd(r) Cl Cl(f) Cl(r) CmPitch CmRoll CmYaw Cs Cs(f) Cs(r)"),
         |mut s, (t, v)| {
-            let c = [
-                v[0] / qa,
-                v[1] / qa,
-                v[2] / qa,
-                v[3] / (qa * l_ref),
-                v[4] / (qa * l_ref),
-                v[5] / (qa * l_ref),
-            ];
+            let c = coeffs(v);
             s.push_str(&format!(
                 "{t} {:e} 0 0 {:e} 0 0 {:e} {:e} {:e} {:e} 0 0\n",
                 c[0], c[2], c[4], c[3], c[5], c[1]
