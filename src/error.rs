@@ -130,6 +130,16 @@ pub fn open_input(path: &Path) -> Result<std::fs::File> {
     hydrosim::input::open(path).map_err(|e| Error::io(path, e))
 }
 
+/// The first `limit` bytes of an input file (see [`open_input`]), for telling its kind from
+/// its content; `None` when it cannot be opened or read (the reader then gives the error).
+pub fn read_head(path: &Path, limit: u64) -> Option<Vec<u8>> {
+    use std::io::Read;
+    let f = open_input(path).ok()?;
+    let mut head = Vec::new();
+    f.take(limit).read_to_end(&mut head).ok()?;
+    Some(head)
+}
+
 /// Refuse an input path that is not a regular file, naming what it is (see
 /// [`open_input`]).
 pub fn check_regular(path: &Path) -> Result<()> {

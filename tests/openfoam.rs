@@ -51,13 +51,35 @@ fn a_real_openfoam_sphere_series_fits_its_least_squares_and_the_physics_bounds()
         .iter()
         .all(|s| s.format == RunFormat::OpenFoamForces));
     assert!(b.samples.iter().all(|s| s.status != Status::NotConverged));
-    // The pressure and viscous parts are kept and add up to the total.
-    for s in &b.samples {
-        let sum: f64 = s.parts.iter().map(|p| p.tau[0]).sum();
+    // An independent reading of each file: the window's mean of pressure + viscous x (the
+    // row at t = 0, the initial field, left out), and of the pressure part alone.
+    for (k, s) in b.samples.iter().enumerate() {
+        let text =
+            std::fs::read_to_string(dir.join(format!("runs/forces_x_linear_{k}.dat"))).unwrap();
+        let rows: Vec<Vec<f64>> = text
+            .lines()
+            .filter(|l| !l.starts_with('#'))
+            .skip(1)
+            .map(|l| {
+                l.replace(['(', ')'], " ")
+                    .split_whitespace()
+                    .map(|x| x.parse().unwrap())
+                    .collect()
+            })
+            .collect();
+        let w = &rows[s.stats[0].start..s.stats[0].start + s.stats[0].n];
+        let mean = |f: fn(&Vec<f64>) -> f64| w.iter().map(f).sum::<f64>() / w.len() as f64;
+        let total = mean(|r| r[1] + r[4]);
+        let pressure = mean(|r| r[1]);
         assert!(
-            (sum - s.tau[0]).abs() < 1e-9 * s.tau[0].abs(),
-            "{sum} {}",
+            (s.tau[0] - total).abs() < 1e-12 * total.abs(),
+            "{k}: {} {total}",
             s.tau[0]
+        );
+        assert_eq!(s.parts[0].part, hydrofit::openfoam::LoadPart::Pressure);
+        assert!(
+            (s.parts[0].tau[0] - pressure).abs() < 1e-12 * pressure.abs(),
+            "{k}"
         );
     }
     let (file, _) = hydrofit::fit::assemble::fit_batch(&b).unwrap();

@@ -28,10 +28,7 @@ pub(super) enum Solver {
 /// The solver of the file at `path` when it is not Fluent's, `None` otherwise (and when it
 /// cannot be read: the Fluent readers then give the error).
 fn sniff(path: &Path) -> Option<Solver> {
-    use std::io::Read;
-    let f = crate::error::open_input(path).ok()?;
-    let mut head = Vec::new();
-    f.take(1 << 16).read_to_end(&mut head).ok()?;
+    let head = crate::error::read_head(path, 1 << 16)?;
     if openfoam::sniff(&head) {
         return Some(Solver::OpenFoam);
     }

@@ -12,11 +12,11 @@ pub fn is_separator(c: u8) -> bool {
     matches!(c, b' ' | b'\t' | b'\n' | b'\x0c' | b'\r')
 }
 
-/// Where the field that starts at `b[i]` ends: the next separator, or the end of `b`.
-fn field_end(b: &[u8], i: usize) -> usize {
+/// Where the field that starts at `b[i]` ends: the next byte `ends` takes, or the end of `b`.
+fn field_end(b: &[u8], i: usize, ends: impl Fn(u8) -> bool) -> usize {
     b[i..]
         .iter()
-        .position(|&c| is_separator(c))
+        .position(|&c| ends(c))
         .map_or(b.len(), |k| i + k)
 }
 
@@ -25,9 +25,16 @@ fn field_end(b: &[u8], i: usize) -> usize {
 /// then asks [`str::parse`], which gives the error or, for `inf` and `nan`, the value).
 #[inline]
 pub fn field_f64(b: &[u8], i: usize) -> (Option<f64>, usize) {
+    field_f64_until(b, i, is_separator)
+}
+
+/// [`field_f64`] with fields ended by the bytes `ends` takes (OpenFOAM's rows end them at
+/// parentheses too).
+#[inline(always)]
+pub fn field_f64_until(b: &[u8], i: usize, ends: impl Fn(u8) -> bool) -> (Option<f64>, usize) {
     match fast_float2::parse_partial::<f64, _>(&b[i..]) {
-        Ok((v, n)) if b.get(i + n).is_none_or(|&c| is_separator(c)) => (Some(v), i + n),
-        _ => (None, field_end(b, i)),
+        Ok((v, n)) if b.get(i + n).is_none_or(|&c| ends(c)) => (Some(v), i + n),
+        _ => (None, field_end(b, i, ends)),
     }
 }
 

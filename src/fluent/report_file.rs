@@ -383,14 +383,9 @@ pub fn read_chunked(path: &Path, seen: impl FnMut(&[u8])) -> Result<ReportFile> 
 /// Whether the file's first non-blank line (within its first MiB) opens a report file (a
 /// double quote), so that [`read_chunked`] can read it; `false` when it cannot be read.
 pub fn starts_as_report_file(path: &Path) -> bool {
-    use std::io::Read;
-    let Ok(f) = crate::error::open_input(path) else {
+    let Some(head) = crate::error::read_head(path, 1 << 20) else {
         return false;
     };
-    let mut head = Vec::new();
-    if f.take(1 << 20).read_to_end(&mut head).is_err() {
-        return false;
-    }
     let head = head.strip_prefix("\u{feff}".as_bytes()).unwrap_or(&head);
     head.iter()
         .find(|b| !b.is_ascii_whitespace())

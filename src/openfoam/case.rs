@@ -65,10 +65,7 @@ fn entries(dir: &Path) -> Result<(Vec<String>, Vec<String>)> {
 
 /// The layout of a file from its first 64 KiB, `None` when it is not a force file.
 fn layout_of_file(path: &Path) -> Option<Layout> {
-    use std::io::Read;
-    let f = crate::error::open_input(path).ok()?;
-    let mut head = Vec::new();
-    f.take(1 << 16).read_to_end(&mut head).ok()?;
+    let head = crate::error::read_head(path, 1 << 16)?;
     if !super::sniff(&head) {
         return None;
     }
@@ -120,52 +117,61 @@ fn suffix(file: &str) -> Option<u64> {
     stem.rsplit_once('_')?.1.parse().ok()
 }
 
-/// The object folder a run's folder denotes (see the module's comment).
-fn object_folder(folder: &Path, object: Option<&str>) -> Result<PathBuf> {
+/// The force files of the object a run's folder denotes (see the module's comment), in the
+/// order they were written; each folder's files are sniffed once.
+fn object_of(folder: &Path, object: Option<&str>) -> Result<Vec<(PathBuf, Layout)>> {
     let pp = if folder.join("postProcessing").is_dir() {
         folder.join("postProcessing")
     } else if folder.file_name().is_some_and(|n| n == "postProcessing") {
         folder.to_path_buf()
     } else {
-        if let Some(o) = object {
-            if folder.join(o).is_dir() {
-                return Ok(folder.join(o));
-            }
-        }
-        return Ok(folder.to_path_buf());
+        let obj = match object {
+            Some(o) if folder.join(o).is_dir() => folder.join(o),
+            _ => folder.to_path_buf(),
+        };
+        return object_files(&obj);
     };
     let (dirs, _) = entries(&pp)?;
-    let with_forces: Vec<&String> = dirs
-        .iter()
-        .filter(|d| object_files(&pp.join(d)).is_ok_and(|f| !f.is_empty()))
-        .collect();
-    match object {
-        Some(o) if with_forces.iter().any(|d| *d == o) => Ok(pp.join(o)),
-        Some(o) => Err(Error::invalid(
-            folder,
-            None,
-            format!(
-                "batch.toml's [openfoam] object = \"{o}\" is not among the force objects of \
-                 '{}': {}",
-                pp.display(),
-                list(&with_forces)
-            ),
-        )),
-        None => match with_forces[..] {
-            [one] => Ok(pp.join(one)),
-            [] => Err(no_output(folder)),
-            _ => Err(Error::invalid(
+    let mut with_forces: Vec<(&String, Vec<(PathBuf, Layout)>)> = Vec::new();
+    for d in &dirs {
+        if let Ok(files) = object_files(&pp.join(d)) {
+            if !files.is_empty() {
+                with_forces.push((d, files));
+            }
+        }
+    }
+    let names: Vec<&String> = with_forces.iter().map(|w| w.0).collect();
+    let chosen = match object {
+        Some(o) => with_forces.into_iter().find(|w| w.0 == o).ok_or_else(|| {
+            Error::invalid(
+                folder,
+                None,
+                format!(
+                    "batch.toml's [openfoam] object = \"{o}\" is not among the force objects of \
+                     '{}': {}",
+                    pp.display(),
+                    list(&names)
+                ),
+            )
+        })?,
+        None if names.len() > 1 => {
+            return Err(Error::invalid(
                 folder,
                 None,
                 format!(
                     "the case has several force objects ({}): name the one to read in \
                      batch.toml, [openfoam] object = \"{}\"",
-                    list(&with_forces),
-                    with_forces[0]
+                    list(&names),
+                    names[0]
                 ),
-            )),
-        },
-    }
+            ))
+        }
+        None => with_forces
+            .into_iter()
+            .next()
+            .ok_or_else(|| no_output(folder))?,
+    };
+    Ok(chosen.1)
 }
 
 fn list(names: &[&String]) -> String {
@@ -192,8 +198,7 @@ fn no_output(folder: &Path) -> Error {
 /// The force files of a run's folder, in the order they were written (every file the run
 /// reads, for its inputs and cache key).
 pub fn run_files(folder: &Path, object: Option<&str>) -> Result<Vec<PathBuf>> {
-    let obj = object_folder(folder, object)?;
-    let files = object_files(&obj)?;
+    let files = object_of(folder, object)?;
     if files.is_empty() {
         return Err(no_output(folder));
     }

@@ -6,7 +6,7 @@
 //! time on.
 
 use crate::error::{parse_f64, Error, Result};
-use crate::fluent::number::is_separator;
+use crate::fluent::number::{field_f64_until, is_separator};
 use std::path::Path;
 
 /// The parsed rows.
@@ -36,18 +36,12 @@ fn numbers<'a>(line: &'a str, out: &mut Vec<f64>) -> std::result::Result<(), &'a
             i += 1;
             continue;
         }
-        match fast_float2::parse_partial::<f64, _>(&b[i..]) {
-            Ok((v, n)) if v.is_finite() && b.get(i + n).is_none_or(|&c| is_gap(c)) => {
+        match field_f64_until(b, i, is_gap) {
+            (Some(v), end) if v.is_finite() => {
                 out.push(v);
-                i += n;
+                i = end;
             }
-            _ => {
-                let end = b[i..]
-                    .iter()
-                    .position(|&c| is_gap(c))
-                    .map_or(b.len(), |k| i + k);
-                return Err(&line[i..end]);
-            }
+            (_, end) => return Err(&line[i..end]),
         }
     }
     Ok(())
