@@ -25,7 +25,11 @@ fn field_end(b: &[u8], i: usize, ends: impl Fn(u8) -> bool) -> usize {
 /// then asks [`str::parse`], which gives the error or, for `inf` and `nan`, the value).
 #[inline]
 pub fn field_f64(b: &[u8], i: usize) -> (Option<f64>, usize) {
-    field_f64_until(b, i, is_separator)
+    // Fluent's hot path, kept as it was measured (`benches/ingest.rs`).
+    match fast_float2::parse_partial::<f64, _>(&b[i..]) {
+        Ok((v, n)) if b.get(i + n).is_none_or(|&c| is_separator(c)) => (Some(v), i + n),
+        _ => (None, field_end(b, i, is_separator)),
+    }
 }
 
 /// [`field_f64`] with fields ended by the bytes `ends` takes (OpenFOAM's rows end them at
