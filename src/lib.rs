@@ -28,6 +28,7 @@ pub mod progress;
 pub mod random;
 pub mod refit;
 pub mod report;
+pub mod rudder_study;
 pub mod session;
 pub mod simulate;
 pub mod starccm;

@@ -318,6 +318,16 @@ const CASES: &[Case] = &[
     case(3, "coef 1e300 coefficient diff", &[Sub("example.json", "-1.4935562356276506", "1e300")], &["diff", "example.json", "example.json"], &["example.json", "linear[0]", "within 1e20", "line"]),
     case(3, "coef flipped quadratic export", &[Sub("example.json", "-11.256643547157708", "11.256643547157708")], &["export", "--to", "uuv", "example.json", "-o", "u.urdf"], &["example.json", "opposes the motion", "line"]),
     case(3, "coef flipped quadratic manoeuvres", &[Sub("example.json", "-11.256643547157708", "11.256643547157708")], &["manoeuvres", "s.toml", "-o", "man"], &["example.json", "opposes the motion"]),
+    case(3, "rudder candidate stop zero", &[Put("cand.toml", "[[candidate]]\nchord_m = 0.07\nspan_m = 0.04\nstop_deg = 0\n")], &["rudder", "study", "--scenario", "s.toml", "--candidates", "cand.toml", "--draws", "2", "-o", "rs"], &["cand.toml", "stop_deg", "line"]),
+    case(8, "rudder candidate unknown key", &[Put("cand.toml", "[[candidate]]\nchord_m = 0.07\nspan_m = 0.04\ncolour = 1\n")], &["rudder", "study", "--scenario", "s.toml", "--candidates", "cand.toml", "--draws", "2", "-o", "rs"], &["cand.toml", "colour", "line"]),
+    case(3, "rudder candidates empty", &[Put("cand.toml", "")], &["rudder", "study", "--scenario", "s.toml", "--candidates", "cand.toml", "--draws", "2", "-o", "rs"], &["cand.toml", "[[candidate]]"]),
+    case(3, "rudder criteria probability 2", &[Put("cand.toml", "[criteria]\nrequired_probability = 2\n[[candidate]]\nchord_m = 0.07\nspan_m = 0.04\n")], &["rudder", "study", "--scenario", "s.toml", "--candidates", "cand.toml", "--draws", "2", "-o", "rs"], &["cand.toml", "required_probability", "line"]),
+    case(3, "rudder criteria heel nan", &[Put("cand.toml", "[criteria]\nmax_heel_deg = nan\n[[candidate]]\nchord_m = 0.07\nspan_m = 0.04\n")], &["rudder", "study", "--scenario", "s.toml", "--candidates", "cand.toml", "--draws", "2", "-o", "rs"], &["cand.toml", "max_heel_deg", "line"]),
+    case(3, "rudder candidates missing", &[], &["rudder", "study", "--scenario", "s.toml", "--candidates", "none.toml", "--draws", "2", "-o", "rs"], &["none.toml"]),
+    case(3, "rudder file without a rudder model", &[Json("example.json", strip_rudder)], &["rudder", "study", "--scenario", "s.toml", "--area", "0.0028", "--draws", "2", "-o", "rs"], &["example.json", "rudder model"]),
+    case(3, "rudder grid stop zero", &[], &["rudder", "study", "--scenario", "s.toml", "--stop-deg", "0", "--draws", "2", "-o", "rs"], &["stop_deg"]),
+    case(3, "rudder grid area text", &[], &["rudder", "study", "--scenario", "s.toml", "--area", "big", "--draws", "2", "-o", "rs"], &["--area"]),
+    case(3, "rudder draws one", &[], &["rudder", "study", "--scenario", "s.toml", "--draws", "1", "-o", "rs"], &["--draws"]),
     case(3, "coef duplicated set", &[Json("example.json", duplicate_set)], &["export", "--to", "gz", "example.json", "-o", "g.sdf"], &["example.json", "a second", "line"]),
     case(3, "coef duplicated point", &[Json("example.json", duplicate_point)], &["refit", "b", "--previous", "example.json", "-o", "r.json"], &["example.json", "counted twice", "line"]),
     case(3, "coef point of the wrong sign", &[Json("example.json", |v| v["sets"][0]["points"][0]["nu"] = (-0.3).into())], &["refit", "b", "--previous", "example.json", "-o", "r.json"], &["example.json", "points[0].nu", "line"]),
@@ -376,6 +386,10 @@ fn duplicate_set(v: &mut serde_json::Value) {
 }
 
 /// Every set's points removed, as files before version 2 were written.
+fn strip_rudder(v: &mut serde_json::Value) {
+    v.as_object_mut().unwrap().remove("rudder");
+}
+
 fn strip_points(v: &mut serde_json::Value) {
     for s in v["sets"].as_array_mut().unwrap() {
         s.as_object_mut().unwrap().remove("points");

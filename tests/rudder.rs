@@ -20,7 +20,7 @@ const T_R: f64 = 0.3;
 const A_H: f64 = 0.25;
 const X_H_M: f64 = -0.45;
 
-fn mmg_truth() -> DragModel {
+pub(crate) fn mmg_truth() -> DragModel {
     DragModel {
         rudder_law: RudderLaw::Mmg {
             t_r: T_R,

@@ -20,6 +20,8 @@ mod readers;
 mod refit;
 mod robust;
 mod rudder;
+mod rudder_prediction;
+mod rudder_study;
 mod steps;
 mod tables;
 mod validate;

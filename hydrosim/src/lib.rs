@@ -22,7 +22,8 @@
 //! [`integrate`] (RK4, Dormand-Prince 5(4)), [`input`] (input files opened as regular files,
 //! never waiting on a FIFO), [`state`] (the simulator's state), [`scenario`]
 //! (scenario files; [`event`] their timed events), [`lift`] (body lift and the rudder at its effective angle),
-//! [`autopilot`] (control laws, their designs and a model's resolved autopilots),
+//! [`autopilot`] (control laws, their designs and a model's resolved autopilots), [`rudder`]
+//! (candidate rudders: the fitted rudder model scaled to another planform and place),
 //! [`manoeuvres`] (the ITTC manoeuvres built from a scenario and measured) and [`sim`]
 //! (running a scenario: `sim::types` the plain types, `sim::model` the model and its
 //! derivative, `sim::control`, `sim::run` the event loop, `sim::stability`).
@@ -49,6 +50,7 @@ pub mod panel;
 pub mod pchip;
 pub mod quadrature;
 pub mod robot;
+pub mod rudder;
 pub mod scenario;
 pub mod sim;
 pub mod state;

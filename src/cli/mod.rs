@@ -12,6 +12,7 @@ mod particulars;
 mod pipeline;
 mod refit;
 mod robot_stability;
+mod rudder;
 mod stability;
 mod tools;
 mod validate;
@@ -25,6 +26,7 @@ pub use mesh_check::MeshCheckArgs;
 pub use particulars::HydrostaticsArgs;
 pub use pipeline::{run_table, summary, FitArgs, IngestArgs, RunArgs, REALISTIC_SEED};
 pub use refit::{RefitArgs, ReplaceArg};
+pub use rudder::{RudderArgs, RudderCommand, RudderStudyArgs};
 pub use stability::StabilityArgs;
 pub use tools::{AddedMassArgs, ManoeuvresArgs, SimulateArgs, SynthArgs};
 pub use validate::ValidateArgs;
@@ -117,6 +119,10 @@ pub enum Command {
     /// covariance and the model-form ranges, sensitivity, and which CFD runs would shrink the
     /// uncertainty most; writes reports/validation/
     Validate(ValidateArgs),
+    /// The rudder decided: candidate rudders flown with the rudder model fitted from the
+    /// batch, with Monte Carlo bands, against the manoeuvring criteria; writes
+    /// reports/rudder/
+    Rudder(RudderArgs),
 }
 
 impl Command {
@@ -140,6 +146,7 @@ impl Command {
             Command::Diff(a) => a.run(),
             Command::Validate(a) => a.run(),
             Command::Refit(a) => a.run(),
+            Command::Rudder(a) => a.run(),
         }
     }
 }

@@ -308,8 +308,23 @@ fn validation_page(layout: &Layout, scenarios: &Path) -> crate::Result<()> {
             v.checks.len(),
             out.join("validation.md").display()
         );
+        rudder_study(layout, scenarios)?;
     }
     Ok(())
+}
+
+/// Draws per candidate of `run`'s rudder study (`hydrofit rudder study` takes 100).
+const RUN_RUDDER_DRAWS: usize = 40;
+
+/// A short rudder study of the surface run: `hydrofit rudder study`'s default grid with
+/// [`RUN_RUDDER_DRAWS`] draws, into `reports/rudder/`.
+fn rudder_study(layout: &Layout, scenarios: &Path) -> crate::Result<()> {
+    super::rudder::RudderStudyArgs::default_grid(
+        scenarios.join("surface-rudder0.toml"),
+        RUN_RUDDER_DRAWS,
+        layout.reports.join("rudder"),
+    )
+    .run()
 }
 
 /// The scenario files (`*.toml`) of the folder `scenarios`, sorted.

@@ -105,3 +105,45 @@ pub fn body_offset(s: &str) -> Result<f64, String> {
         )),
     }
 }
+
+/// Several numbers given as one option value.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Numbers(pub Vec<f64>);
+
+/// A comma-separated list of finite numbers (`-0.6,0.6`).
+pub fn number_list(s: &str) -> Result<Numbers, String> {
+    let v: Vec<f64> = s.split(',').map(finite).collect::<Result<_, _>>()?;
+    if v.is_empty() || v.len() > 50 {
+        return Err(format!(
+            "expected 1 to 50 numbers separated by commas, found '{s}'"
+        ));
+    }
+    Ok(Numbers(v))
+}
+
+/// Numbers as `first:last:count` (evenly spaced, count 1 to 50; `first` alone when count is
+/// 1) or as a comma-separated list.
+pub fn number_range(s: &str) -> Result<Numbers, String> {
+    let parts: Vec<&str> = s.split(':').collect();
+    match parts.as_slice() {
+        [a, b, n] => {
+            let (a, b) = (finite(a)?, finite(b)?);
+            let n = whole_in(n, 1, 50, "values in the range")?;
+            Ok(Numbers(
+                (0..n)
+                    .map(|k| {
+                        if n == 1 {
+                            a
+                        } else {
+                            a + (b - a) * k as f64 / (n - 1) as f64
+                        }
+                    })
+                    .collect(),
+            ))
+        }
+        [_] => number_list(s),
+        _ => Err(format!(
+            "expected first:last:count or a comma-separated list, found '{s}'"
+        )),
+    }
+}

@@ -5,6 +5,7 @@ pub mod buoyancy_plots;
 pub mod diff_plots;
 pub mod fit_plots;
 pub mod manoeuvring_plots;
+pub mod rudder_plots;
 pub mod sim_plots;
 pub mod stability_plots;
 pub mod validation_plots;

@@ -214,7 +214,7 @@ pub fn manoeuvres() -> [(RunKind, Manoeuvre, f64); 3] {
 }
 
 /// A scenario switched to the draws' adaptive integrator.
-fn adaptive(mut s: Scenario) -> Scenario {
+pub fn adaptive(mut s: Scenario) -> Scenario {
     s.integrator = IntegratorChoice::Dp45;
     s.tolerance = DRAW_TOLERANCE;
     s.max_step_s = DRAW_MAX_STEP_S;

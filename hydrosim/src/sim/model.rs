@@ -10,6 +10,7 @@ use crate::frame::Vec3;
 use crate::hydrostatics::{self, Buoyancy};
 use crate::lift::Lift;
 use crate::robot::{MassProperties, Robot};
+use crate::rudder::CandidateRudder;
 use crate::scenario::{Action, DampingChoice, RestoringChoice, Scenario};
 use crate::table::{BuoyancyTable, GridAxis};
 
@@ -55,6 +56,14 @@ pub struct Model {
     /// ([`CoefficientFile::rudder_sign`]): the zig-zag, the heading autopilot and the rudder
     /// lift take the side from it.
     pub rudder_sign: f64,
+    /// A candidate rudder flown in place of the file's rudder sets
+    /// ([`Model::with_candidate_rudder`]).
+    candidate: Option<Box<CandidateRudder>>,
+    /// +1 when a positive rudder angle pushes the rudder to port (`Y < 0`, this crate's
+    /// lift convention), -1 when to starboard: the rudder lift takes its side from it. It is
+    /// `rudder_sign` for a rudder aft of CO; a forward rudder turns the bow the other way for
+    /// the same push.
+    rudder_push_sign: f64,
 }
 
 /// How the scenario's buoyancy is evaluated: its table (which must span pitch -90 to 90
@@ -106,6 +115,44 @@ impl Model {
         coefficients: Option<CoefficientFile>,
         table: Option<Arc<BuoyancyTable>>,
     ) -> Result<Self, SimError> {
+        Self::build(s, coefficients, table, None)
+    }
+
+    /// The model of `s` flown with a candidate rudder ([`crate::rudder`]): the file's sets at
+    /// rudder 0 plus the candidate's scaled normal force at its effective angle and the drag
+    /// differences, the analytic rudder lift off, and the autopilot designed with it. The scenario's robot should carry the candidate's stop and rate
+    /// (`rudder_limit_deg`, `rudder_rate_deg_s`): the actuators move with it. Needs CFD
+    /// damping.
+    pub fn with_candidate_rudder(
+        s: &Scenario,
+        coefficients: CoefficientFile,
+        table: Option<Arc<BuoyancyTable>>,
+        rudder: CandidateRudder,
+    ) -> Result<Self, SimError> {
+        if s.damping != DampingChoice::Cfd {
+            return Err(SimError::Coefficients(
+                "a candidate rudder scales the coefficient file's rudder model: it needs damping = \"cfd\"".into(),
+            ));
+        }
+        if coefficients
+            .manoeuvring
+            .as_ref()
+            .is_some_and(|m| m.replaces(crate::coefficients::manoeuvring::Plane::Horizontal))
+        {
+            return Err(SimError::Coefficients(
+                "the file's measured horizontal-plane derivatives hold the present rudder's lift at drift, which a candidate rudder cannot be separated from yet: fly candidates with a file without them".into(),
+            ));
+        }
+        Self::build(s, Some(coefficients), table, Some(rudder))
+    }
+
+    /// [`Model::with_table`] with an optional candidate rudder.
+    fn build(
+        s: &Scenario,
+        coefficients: Option<CoefficientFile>,
+        table: Option<Arc<BuoyancyTable>>,
+        candidate: Option<CandidateRudder>,
+    ) -> Result<Self, SimError> {
         let (damping, added_mass) = match s.damping {
             DampingChoice::Cfd => {
                 let c = coefficients.ok_or_else(|| {
@@ -131,14 +178,24 @@ impl Model {
             density: s.robot.density_kg_m3,
             ..s.analytic.clone()
         };
-        let lift = Lift::new(&s.lift, &s.robot, &drag);
+        let mut lift = Lift::new(&s.lift, &s.robot, &drag);
+        if candidate.is_some() {
+            // The candidate's force holds its lift at drift.
+            lift.rudder = None;
+        }
         let measured = measured::Measured::of(&damping, &added_mass);
-        let rudder_sign = match &damping {
+        let file_sign = match &damping {
             Damping::Cfd(c) => c.rudder_sign().sign,
             Damping::Analytic(_) => 1.0,
         };
-        let mut model = Model {
+        let (rudder_sign, rudder_push_sign) = match &candidate {
+            Some(c) => (c.turn_sign(), c.push_sign()),
+            None => (file_sign, file_sign),
+        };
+        let model = Model {
             rudder_sign,
+            rudder_push_sign,
+            candidate: candidate.map(Box::new),
             robot: s.robot.clone(),
             damping,
             lift,
@@ -151,6 +208,12 @@ impl Model {
                 depth: crate::autopilot::DepthGains::default(),
             },
         };
+        model.with_autopilots(s)
+    }
+
+    /// The autopilots designed for `s` on the model as built.
+    fn with_autopilots(mut self, s: &Scenario) -> Result<Self, SimError> {
+        let model = &mut self;
         let y0 = initial_state(s);
         model.autopilot.depth = model.design_depth(&s.autopilot, &y0);
         model.autopilot.heading = model.design_heading(&s.autopilot, &y0);
@@ -163,7 +226,12 @@ impl Model {
                 return Err(SimError::Coefficients(format!("heading autopilot: {why}")));
             }
         }
-        Ok(model)
+        Ok(self)
+    }
+
+    /// The candidate rudder flown, if any.
+    pub fn candidate_rudder(&self) -> Option<&CandidateRudder> {
+        self.candidate.as_deref()
     }
 
     /// Buoyancy and its centre (body frame) with CO at depth `z0` and world-down `d_b`
@@ -217,12 +285,20 @@ impl Model {
         // The lift model's rudder is in this crate's sign: the file's angle turned into it.
         let lift = self
             .lift
-            .force_in(nu, self.rudder_sign * delta, measured.complement());
+            .force_in(nu, self.rudder_push_sign * delta, measured.complement());
         let base = match &self.damping {
             Damping::Cfd(f) => {
+                // A candidate rudder: the sets at rudder 0 and its own increment.
+                let set_delta = if self.candidate.is_some() { 0.0 } else { delta };
                 let mut t = f
-                    .damping(nu, delta)
+                    .damping(nu, set_delta)
                     .map_err(|e| SimError::Coefficients(e.to_string()))?;
+                if let Some(c) = &self.candidate {
+                    let r = c.force(nu, delta);
+                    for i in 0..6 {
+                        t[i] += r[i];
+                    }
+                }
                 if let Some(m) = &f.manoeuvring {
                     let d = m.force(nu, measured);
                     for i in 0..6 {
