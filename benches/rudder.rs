@@ -6,7 +6,6 @@
 use hydrofit::rudder_study::candidates::Grid;
 use hydrofit::rudder_study::fly::Run;
 use hydrofit::rudder_study::{self, draw, CandidateSource, Options};
-use hydrofit::validate::draw::Source;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -46,7 +45,7 @@ fn main() {
             draws: 100,
             seed: 2026,
             threads,
-            hull_sources: Source::ALL.to_vec(),
+            drawn: rudder_study::Input::ALL.to_vec(),
         };
         let t = Instant::now();
         let flown = rudder_study::fly_all(&bench, &p, &list, &o);

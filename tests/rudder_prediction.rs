@@ -18,9 +18,8 @@
 use crate::root;
 use hydrofit::rudder_study::candidates::Grid;
 use hydrofit::rudder_study::fly::{Bench, Flight, Measure};
-use hydrofit::rudder_study::{self, draw, CandidateSource, Options};
+use hydrofit::rudder_study::{self, draw, CandidateSource, Input, Options};
 use hydrofit::synth::{self, SynthOptions};
-use hydrofit::validate::draw::Source;
 use hydrosim::analytic::DragModel;
 use hydrosim::rudder::RudderDesign;
 use std::path::{Path, PathBuf};
@@ -85,7 +84,7 @@ fn a_rudder_of_one_and_a_half_times_the_area_flies_within_the_studys_band() {
     };
     let list = grid.candidates(&bench_a.present_design).unwrap();
     let d: &RudderDesign = &list[0].design;
-    let opts = |sources: Vec<Source>| Options {
+    let opts = |drawn: Vec<Input>| Options {
         coefficients: None,
         scenario: scen_a.clone(),
         candidates: CandidateSource::Grid(grid.clone()),
@@ -93,14 +92,17 @@ fn a_rudder_of_one_and_a_half_times_the_area_flies_within_the_studys_band() {
         draws: 200,
         seed: 2026,
         threads: 2,
-        hull_sources: sources,
+        drawn,
     };
     // The hull's model-form inputs (its body lift, its rotational damping) are the same in
     // the study and in the second campaign's flight: held at nominal for the check, and
     // reported with them drawn too.
-    let known_hull = vec![Source::Fitted, Source::Numerical];
+    let known_hull: Vec<Input> = Input::ALL
+        .into_iter()
+        .filter(|i| *i != Input::HullModelForm)
+        .collect();
     let checked = rudder_study::fly_all(&bench_a, &p_a, &list, &opts(known_hull));
-    let every = rudder_study::fly_all(&bench_a, &p_a, &list, &opts(Source::ALL.to_vec()));
+    let every = rudder_study::fly_all(&bench_a, &p_a, &list, &opts(Input::ALL.to_vec()));
     // The second campaign: the generator with the candidate's planform, place and its own
     // lift slope at aspect ratio 1.2.
     let a_r = d.lambda();

@@ -116,7 +116,7 @@ impl RudderStudyArgs {
             threads: self
                 .threads
                 .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
-            hull_sources: crate::validate::draw::Source::ALL.to_vec(),
+            drawn: crate::rudder_study::Input::ALL.to_vec(),
         }
     }
 

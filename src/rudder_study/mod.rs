@@ -24,7 +24,7 @@ use crate::validate::draw::Perturbation;
 use candidates::{Candidate, Candidates};
 use fly::{Bench, Flight};
 use hydrosim::rudder::{PlanformDrag, PresentRudder, RudderDesign};
-pub use inputs::{draw, rudder_draw, CandidateSource, Options, DRIFT_FACTOR};
+pub use inputs::{draw, rudder_draw, CandidateSource, Input, Options, DRIFT_FACTOR};
 use std::path::Path;
 pub use verdict::{Study, Verdict};
 
@@ -122,7 +122,7 @@ pub fn fly_all(
         .collect();
     let bar = crate::progress::Progress::new("rudder study", jobs.len(), "flights");
     let mut flights = hydrosim::threads::map(&jobs, o.threads, |_, &(c, k)| {
-        let f = bench.fly(Some(&list[c]), &draw(p, seed, k, &o.hull_sources));
+        let f = bench.fly(Some(&list[c]), &draw(p, seed, k, &o.drawn));
         bar.tick();
         f
     })
@@ -150,7 +150,21 @@ pub fn study(o: &Options) -> Result<Study> {
         bench.fly(None, &nominal),
         bench.fly(Some(&as_candidate), &nominal),
     ];
-    let study = verdict::judge(&bench, cands, flown, present, o.draws);
+    let mut study = verdict::judge(&bench, cands, flown, present, o.draws);
+    if let Some(i) = verdict::focus(&study) {
+        let one = std::slice::from_ref(&study.verdicts[i].candidate);
+        let per_input = Input::ALL
+            .into_iter()
+            .map(|input| {
+                let alone = Options {
+                    drawn: vec![input],
+                    ..o.clone()
+                };
+                (input, fly_all(&bench, &p, one, &alone).remove(0).1)
+            })
+            .collect();
+        study.narrowing = Some((i, verdict::narrowing(&study, per_input)));
+    }
     page::write(&bench, &p, &study, o)?;
     Ok(study)
 }

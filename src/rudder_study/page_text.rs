@@ -247,6 +247,30 @@ fn forward(out: &mut String, study: &Study) {
     let _ = writeln!(out, "## A forward rudder\n\nA rudder ahead of CO, pushed sideways by a drift, turns the bow away from the direction of motion (the way the Munk moment does) and so increases the drift: it lowers the straight-line criterion `C = Y_v N_r' - N_v Y_r'` where an aft one raises it, and it turns the robot the other way for the same rudder angle. Forward candidates against the aft one of the same planform and stop:\n\n{}\n", lines.join("\n"));
 }
 
+/// Which inputs drive the focus candidate's uncertainty, each drawn alone.
+fn narrowing(out: &mut String, study: &Study) {
+    let Some((i, rows)) = &study.narrowing else {
+        return;
+    };
+    let v = &study.verdicts[*i];
+    let _ = writeln!(out, "## Which runs would narrow the choice\n\nFor {} ({}), each group of inputs drawn alone ({} draws, the others at nominal), widest tactical-diameter band first:\n", v.candidate.name, if study.chosen == Some(*i) { "the chosen rudder" } else { "the likeliest candidate" }, study.draws);
+    let _ = writeln!(out, "| input | tactical diameter (L), 5-95 % | sd | P(all) | runs that would narrow it |\n|---|---|---|---|---|");
+    for r in rows {
+        let t = &r.tactical_diameter;
+        let _ = writeln!(
+            out,
+            "| {} | {} to {} | {} | {:.2} | {} |",
+            r.input.label(),
+            num(Some(t.p90[0]), 2),
+            num(Some(t.p90[1]), 2),
+            num(Some(t.sd), 2),
+            r.probability,
+            r.input.runs()
+        );
+    }
+    let _ = writeln!(out);
+}
+
 /// The page.
 pub fn markdown(bench: &Bench, study: &Study, o: &Options, plots: &[PathBuf]) -> String {
     let mut out = String::new();
@@ -255,7 +279,8 @@ pub fn markdown(bench: &Bench, study: &Study, o: &Options, plots: &[PathBuf]) ->
     choice(&mut out, study);
     candidate_table(&mut out, study);
     forward(&mut out, study);
-    let _ = writeln!(out, "## Not done yet\n\nWhich CFD runs would most shrink the uncertainty of this choice is not ranked here yet; `hydrofit validate --target` ranks runs for the present rudder. The flow-straightening coefficient and the rudder's effective position at drift are not fitted (no rudder-at-drift runs): the lift at the effective angle takes `gamma_R = 1` at the rudder's own position.\n");
+    narrowing(&mut out, study);
+    let _ = writeln!(out, "## Not done yet\n\nThe ranking above is of groups of inputs, each drawn alone; it does not yet predict how much a given run would remove (as `hydrofit validate --target` does for the present rudder's fitted series). `gamma_R` and the rudder's effective position at drift are not fitted (no rudder-at-drift runs in the fit): the lift at the effective angle acts at the rudder's own position.\n");
     let _ = writeln!(out, "## Files\n\n- `candidates.csv`: every number of the table, with the 5, 50 and 95 % points and the share of draws where a result is undefined;\n- `draws.csv`: every flight of every draw, with its scaling;");
     for p in plots {
         let name = p

@@ -32,6 +32,17 @@ impl Verdict {
     }
 }
 
+/// What one group of inputs alone does to a candidate: drawn with the others at nominal.
+#[derive(Debug, Clone)]
+pub struct Narrowing {
+    /// The group.
+    pub input: super::inputs::Input,
+    /// The tactical diameter's spread with only it drawn, L.
+    pub tactical_diameter: Spread,
+    /// The share of those draws meeting every criterion.
+    pub probability: f64,
+}
+
 /// A study's findings.
 #[derive(Debug, Clone)]
 pub struct Study {
@@ -48,6 +59,9 @@ pub struct Study {
     /// The present rudder flown as a candidate (the fitted model, nominal scaling): how far
     /// the study's own flight of it is from the sets'.
     pub present_as_candidate: Flight,
+    /// The candidate the ranking of inputs is for (the chosen one, else the likeliest) and
+    /// its inputs one at a time, widest tactical-diameter band first.
+    pub narrowing: Option<(usize, Vec<Narrowing>)>,
     /// Draws per candidate.
     pub draws: usize,
     /// Hull length, m.
@@ -87,6 +101,56 @@ pub fn fails(f: &Flight, c: &Criteria, length_m: f64) -> Vec<String> {
             out.push(format!("{} >= {v:.3}", Measure::StraightSpeed.label()));
         }
     }
+    out
+}
+
+/// The candidate the inputs are ranked for: the chosen one, else the likeliest (among
+/// equals, the one whose nominal flight fails fewest criteria).
+pub fn focus(study: &Study) -> Option<usize> {
+    study.chosen.or_else(|| {
+        (0..study.verdicts.len()).max_by(|&a, &b| {
+            let (va, vb) = (&study.verdicts[a], &study.verdicts[b]);
+            va.probability
+                .total_cmp(&vb.probability)
+                .then(vb.nominal_fails.len().cmp(&va.nominal_fails.len()))
+                .then(b.cmp(&a))
+        })
+    })
+}
+
+/// The narrowing of each input from flights of one candidate with it alone drawn.
+pub fn narrowing(
+    study: &Study,
+    per_input: Vec<(super::inputs::Input, Vec<Flight>)>,
+) -> Vec<Narrowing> {
+    let mut out: Vec<Narrowing> = per_input
+        .into_iter()
+        .map(|(input, flights)| {
+            let v: Vec<Option<f64>> = flights
+                .iter()
+                .map(|f| f.get(Measure::TacticalDiameter))
+                .collect();
+            let n = flights.len().max(1) as f64;
+            let ok = flights
+                .iter()
+                .filter(|f| fails(f, &study.criteria, study.length_m).is_empty())
+                .count();
+            Narrowing {
+                input,
+                tactical_diameter: Spread::of(&v),
+                probability: ok as f64 / n,
+            }
+        })
+        .collect();
+    let width = |n: &Narrowing| {
+        let w = n.tactical_diameter.p90[1] - n.tactical_diameter.p90[0];
+        if w.is_finite() {
+            w
+        } else {
+            f64::INFINITY
+        }
+    };
+    out.sort_by(|a, b| width(b).total_cmp(&width(a)));
     out
 }
 
@@ -144,6 +208,7 @@ pub fn judge(
         chosen,
         present,
         present_as_candidate,
+        narrowing: None,
         draws,
         length_m: l,
     }
