@@ -135,6 +135,9 @@ pub struct TermStats {
     /// spread is in the standard errors. Absent when below 0.001.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub outlier_ambiguity: Option<OutlierAmbiguity>,
+    /// The fit this term fell back to, and why (absent: the fit the noise model asks for).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fallback: Option<String>,
 }
 
 /// Another choice of a series' outliers that the data do not rule out.

@@ -265,6 +265,9 @@ fn flags(st: &hydrosim::coefficients::TermStats) -> String {
     if st.unverifiable {
         flags.push("UNVERIFIABLE: no more points than terms".into());
     }
+    if let Some(f) = &st.fallback {
+        flags.push(format!("FALLBACK: {f}"));
+    }
     if let Some(a) = st
         .outlier_ambiguity
         .as_ref()

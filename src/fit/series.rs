@@ -6,7 +6,7 @@
 use super::estimate::inference::Verdict;
 use super::estimate::loo::{self, KnownModel};
 use super::estimate::mixture::{self, OutlierPrior};
-use super::estimate::{self, constraints, Estimate, PointCovariance};
+use super::estimate::{self, constraints, Estimate, FitError, PointCovariance};
 use super::noise::{KnownNoise, Residual};
 use crate::fit_config::FitConfig;
 use hydrosim::coefficients::{DroppedPoint, OutlierAmbiguity, TermStats};
@@ -47,7 +47,7 @@ struct SetSeries<'a> {
 
 impl SetSeries<'_> {
     /// The ordinary least squares of the points `active`.
-    fn ols(&self, active: &[usize]) -> Option<Estimate> {
+    fn ols(&self, active: &[usize]) -> Result<Estimate, FitError> {
         let (x, y) = self.rows(active);
         estimate::fit(&x, &y, &PointCovariance::unit(y.len()), f64::INFINITY)
     }
@@ -65,7 +65,7 @@ impl SetSeries<'_> {
     /// Iteratively reweighted least squares of the points `active`, `w = 1 / (sigma^2 + u^2)`
     /// with `sigma` at the fitted values and `u` the points' own uncertainties, from the
     /// ordinary fit (four rounds).
-    fn irls(&self, active: &[usize], noise: &KnownNoise) -> Option<Estimate> {
+    fn irls(&self, active: &[usize], noise: &KnownNoise) -> Result<Estimate, FitError> {
         let first = self.ols(active)?;
         let (x, y) = self.rows(active);
         estimate::reweighted(&x, &y, first.fitted_values(), 4, f64::INFINITY, |at| {
@@ -89,8 +89,8 @@ impl loo::Series for SetSeries<'_> {
 
     fn fit(&self, active: &[usize]) -> Option<Estimate> {
         match self.noise {
-            Some(m) => self.irls(active, m),
-            None => self.ols(active),
+            Some(m) => self.irls(active, m).ok(),
+            None => self.ols(active).ok(),
         }
     }
 
@@ -135,7 +135,7 @@ fn single_speed(nu: &[f64], y: &[f64], cfg: &FitConfig) -> SeriesFit {
     };
     let mut beta = [0.0; 2];
     let x: Vec<Vec<f64>> = nu.iter().map(|&v| vec![design(v)[1]]).collect();
-    if let Some(q) = estimate::fit(&x, y, &PointCovariance::unit(y.len()), f64::INFINITY) {
+    if let Ok(q) = estimate::fit(&x, y, &PointCovariance::unit(y.len()), f64::INFINITY) {
         fill_statistics(&mut stats, y, &q, &verdict(&q, &q, cfg), &[false, true]);
         stats.fixed_zero = true;
         beta = [0.0, q.beta[0]];
@@ -164,7 +164,7 @@ pub fn fit_series_weighted(
     }
     let series = SetSeries { nu, y, noise };
     let all: Vec<usize> = (0..nu.len()).collect();
-    let Some(full) = series.ols(&all) else {
+    let Ok(full) = series.ols(&all) else {
         return single_speed(nu, y, cfg);
     };
     let mut stats = TermStats::default();
@@ -191,10 +191,7 @@ pub fn fit_series_weighted(
         .iter()
         .map(|&i| noise.map_or(Default::default(), |m| m.basis_of(i)))
         .collect();
-    let unconstrained = noise
-        .and_then(|m| series.irls(&active, m))
-        .or_else(|| series.ols(&active))
-        .unwrap_or(full);
+    let unconstrained = unconstrained_fit(&series, &active, noise, full, &mut stats);
     let mut fit = unconstrained.clone();
     let mut free = vec![true, true];
     let breaks = unconstrained.beta.iter().any(|b| *b > 0.0);
@@ -228,6 +225,39 @@ pub fn fit_series_weighted(
         beta: [beta[0], beta[1]],
         stats,
         residuals,
+    }
+}
+
+/// The fit of the kept points `active`: reweighted under the noise model when there is one,
+/// else ordinary; where that fails, the next one down (ordinary, then the fit of every
+/// point, `full`), with the reason in `stats.fallback`.
+fn unconstrained_fit(
+    series: &SetSeries,
+    active: &[usize],
+    noise: Option<&KnownNoise>,
+    full: Estimate,
+    stats: &mut TermStats,
+) -> Estimate {
+    let first = match noise.map(|m| series.irls(active, m)) {
+        Some(Ok(e)) => return e,
+        Some(Err(why)) => Some(why),
+        None => None,
+    };
+    match series.ols(active) {
+        Ok(e) => {
+            if let Some(why) = first {
+                stats.fallback = Some(format!(
+                    "the reweighted fit failed ({why}): ordinary least squares of the kept points"
+                ));
+            }
+            e
+        }
+        Err(why) => {
+            stats.fallback = Some(format!(
+                "the kept points could not be fitted ({why}): the fit of every point"
+            ));
+            full
+        }
     }
 }
 

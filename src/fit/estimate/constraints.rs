@@ -101,13 +101,13 @@ pub fn constrained_refit(
             .collect();
         fit(&cols, y, cov, max_condition)
     };
-    let mut est = refit(&free)?;
+    let mut est = refit(&free).ok()?;
     let (beta, _) = est.expand(&free);
     if (0..free.len()).any(|j| free[j] && nonpositive[j] && beta[j] > 0.0) {
         free = (0..free.len())
             .map(|j| free[j] && !(nonpositive[j] && beta[j] > 0.0))
             .collect();
-        est = refit(&free)?;
+        est = refit(&free).ok()?;
     }
     Some((est, free))
 }

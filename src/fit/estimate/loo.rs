@@ -151,12 +151,15 @@ fn candidate(
 ) -> Option<Candidate> {
     let null = match known {
         Some(_) => None,
-        None => Some(super::fit(
-            &vec![Vec::new(); est.len()],
-            &est.y,
-            &est.cov,
-            f64::INFINITY,
-        )?),
+        None => Some(
+            super::fit(
+                &vec![Vec::new(); est.len()],
+                &est.y,
+                &est.cov,
+                f64::INFINITY,
+            )
+            .ok()?,
+        ),
     };
     let mut best: Option<(f64, Candidate)> = None;
     for (a, &k) in active.iter().enumerate() {

@@ -175,19 +175,87 @@ pub struct Estimate {
     aug_resid: Vec<f64>,
 }
 
-/// Fit `y` (n) on the design rows `x` (n x p) with the points' covariance `cov`. `None` with
-/// fewer points than columns, mismatched lengths, or a whitened design whose condition number
-/// exceeds `max_condition` (or is singular). `p = 0` gives the zero model.
+/// Why the engine gave no fit.
+#[derive(Debug, Clone, PartialEq)]
+pub enum FitError {
+    /// The design rows, the values and the covariance do not have matching lengths.
+    Shape {
+        /// Design rows.
+        rows: usize,
+        /// Values.
+        values: usize,
+        /// Points of the covariance.
+        covariance: usize,
+    },
+    /// Fewer points than columns.
+    TooFewPoints {
+        /// Points.
+        points: usize,
+        /// Columns (with the covariance's shared-error columns).
+        columns: usize,
+    },
+    /// The whitened design is singular (a column is a combination of the others).
+    Singular,
+    /// The whitened design's condition number is at or above the limit.
+    IllConditioned {
+        /// Its condition number.
+        condition: f64,
+        /// The limit.
+        limit: f64,
+    },
+    /// The covariance of a reweighted round could not be formed at the fitted values.
+    NoCovariance,
+}
+
+impl std::fmt::Display for FitError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            FitError::Shape {
+                rows,
+                values,
+                covariance,
+            } => write!(
+                f,
+                "{rows} design rows, {values} values and {covariance} points of covariance"
+            ),
+            FitError::TooFewPoints { points, columns } => {
+                write!(f, "{points} points for {columns} columns")
+            }
+            FitError::Singular => f.write_str("a singular design"),
+            FitError::IllConditioned { condition, limit } => {
+                write!(
+                    f,
+                    "condition number {condition:.3e} at or above {limit:.1e}"
+                )
+            }
+            FitError::NoCovariance => f.write_str("no covariance at the fitted values"),
+        }
+    }
+}
+
+/// Fit `y` (n) on the design rows `x` (n x p) with the points' covariance `cov`. An error
+/// says why with fewer points than columns, mismatched lengths, or a whitened design that is
+/// singular or whose condition number reaches `max_condition`. `p = 0` gives the zero model.
 pub fn fit(
     x: &[Vec<f64>],
     y: &[f64],
     cov: &PointCovariance,
     max_condition: f64,
-) -> Option<Estimate> {
+) -> Result<Estimate, FitError> {
     let n = y.len();
     let p = x.first().map_or(0, Vec::len);
-    if n < p || x.len() != n || cov.len() != n || x.iter().any(|r| r.len() != p) {
-        return None;
+    if x.len() != n || cov.len() != n || x.iter().any(|r| r.len() != p) {
+        return Err(FitError::Shape {
+            rows: x.len(),
+            values: n,
+            covariance: cov.len(),
+        });
+    }
+    if n < p {
+        return Err(FitError::TooFewPoints {
+            points: n,
+            columns: p,
+        });
     }
     let q = p + cov.m;
     let xf = |i: usize, j: usize| x[i][j];
@@ -202,7 +270,10 @@ pub fn fit(
     let mut zz_inv = Mat::<f64>::zeros(q, q);
     if q > 0 {
         if n + cov.m < q {
-            return None;
+            return Err(FitError::TooFewPoints {
+                points: n + cov.m,
+                columns: q,
+            });
         }
         let qr = z.qr();
         let b = qr.solve_lstsq(rhs.as_ref());
@@ -211,9 +282,12 @@ pub fn fit(
         zz_inv = &r_inv * r_inv.transpose();
         theta = (0..q).map(|k| b[(k, 0)]).collect();
         if p > 0 {
-            condition = design_condition(&z, &zz_inv, p, cov.m)?;
+            condition = design_condition(&z, &zz_inv, p, cov.m).ok_or(FitError::Singular)?;
             if condition >= max_condition {
-                return None;
+                return Err(FitError::IllConditioned {
+                    condition,
+                    limit: max_condition,
+                });
             }
         }
     }
@@ -224,7 +298,7 @@ pub fn fit(
     let aug_resid = (0..n + cov.m)
         .map(|i| rhs[(i, 0)] - (0..q).map(|j| z[(i, j)] * theta[j]).sum::<f64>())
         .collect();
-    Some(Estimate {
+    Ok(Estimate {
         chi2: cov.chi2(&resid),
         xtvx_inv: (0..p)
             .map(|a| (0..p).map(|c| zz_inv[(a, c)]).collect())
@@ -261,7 +335,8 @@ fn design_condition(z: &Mat<f64>, zz_inv: &Mat<f64>, p: usize, m: usize) -> Opti
 }
 
 /// Iterate a fit whose points' covariance depends on the fitted values: `cov(at)` from the
-/// values `at` (first the given ones, then each fit's), `rounds` times; the last fit.
+/// values `at` (first the given ones, then each fit's), `rounds` (at least 1) times; the last
+/// fit, or why a round failed.
 pub fn reweighted(
     x: &[Vec<f64>],
     y: &[f64],
@@ -269,12 +344,17 @@ pub fn reweighted(
     rounds: usize,
     max_condition: f64,
     cov: impl Fn(&[f64]) -> Option<PointCovariance>,
-) -> Option<Estimate> {
-    let mut out = None;
-    for _ in 0..rounds {
-        let e = fit(x, y, &cov(&at)?, max_condition)?;
+) -> Result<Estimate, FitError> {
+    let mut out = Err(FitError::NoCovariance);
+    for _ in 0..rounds.max(1) {
+        let e = fit(
+            x,
+            y,
+            &cov(&at).ok_or(FitError::NoCovariance)?,
+            max_condition,
+        )?;
         at = e.fitted_values();
-        out = Some(e);
+        out = Ok(e);
     }
     out
 }

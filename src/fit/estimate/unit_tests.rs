@@ -1,7 +1,7 @@
 //! The engine against closed forms and against explicit refits.
 
 use super::constraints::{constrained_refit, nonpositive_qp};
-use super::{fit, PointCovariance};
+use super::{fit, reweighted, FitError, PointCovariance};
 
 /// `r' V^-1 r` with `V` dense, by Gauss-Jordan elimination: an independent reference.
 fn dense_chi2(v: &[Vec<f64>], r: &[f64]) -> f64 {
@@ -80,6 +80,45 @@ fn the_shared_error_enters_chi2_as_the_dense_inverse_does() {
 }
 
 #[test]
+fn the_engine_says_why_it_gives_no_fit() {
+    let x: Vec<Vec<f64>> = (0..3).map(|i| vec![1.0, i as f64]).collect();
+    let y = [1.0, 2.0, 3.0];
+    // Lengths that do not match.
+    let e = fit(&x, &y[..2], &PointCovariance::unit(2), 1e8).unwrap_err();
+    assert_eq!(
+        e,
+        FitError::Shape {
+            rows: 3,
+            values: 2,
+            covariance: 2
+        }
+    );
+    let e = fit(&x, &y, &PointCovariance::unit(2), 1e8).unwrap_err();
+    assert!(matches!(e, FitError::Shape { covariance: 2, .. }), "{e:?}");
+    // Fewer points than columns.
+    let wide = vec![vec![1.0, 2.0, 3.0]; 2];
+    let e = fit(&wide, &y[..2], &PointCovariance::unit(2), 1e8).unwrap_err();
+    assert_eq!(
+        e,
+        FitError::TooFewPoints {
+            points: 2,
+            columns: 3
+        }
+    );
+    // A design whose condition number passes the limit: columns 1 and 1 + 1e-6 i.
+    let near: Vec<Vec<f64>> = (0..3).map(|i| vec![1.0, 1.0 + 1e-6 * i as f64]).collect();
+    let e = fit(&near, &y, &PointCovariance::unit(3), 1e4).unwrap_err();
+    assert!(
+        matches!(e, FitError::IllConditioned { condition, limit } if condition > 1e4 && limit == 1e4),
+        "{e:?}"
+    );
+    assert!(e.to_string().contains("condition number"), "{e}");
+    // A reweighting whose covariance cannot be formed.
+    let e = reweighted(&x, &y, y.to_vec(), 2, 1e8, |_| None).unwrap_err();
+    assert_eq!(e, FitError::NoCovariance);
+}
+
+#[test]
 fn ordinary_least_squares_recovers_an_exact_plane_and_refuses_collinear_columns() {
     let x: Vec<Vec<f64>> = (0..6)
         .map(|i| vec![i as f64, (i * i) as f64 - 3.0])
@@ -89,7 +128,13 @@ fn ordinary_least_squares_recovers_an_exact_plane_and_refuses_collinear_columns(
     assert!((g.beta[0] - 2.0).abs() < 1e-12 && (g.beta[1] + 0.5).abs() < 1e-12);
     assert!(g.chi2 < 1e-20 && g.dof == 4);
     let twice: Vec<Vec<f64>> = (0..6).map(|i| vec![i as f64, 2.0 * i as f64]).collect();
-    assert!(fit(&twice, &y, &PointCovariance::unit(6), 1e8).is_none());
+    // Collinear columns: singular, or a condition number beyond any limit; either way the
+    // engine says which.
+    let e = fit(&twice, &y, &PointCovariance::unit(6), 1e8).unwrap_err();
+    assert!(
+        matches!(e, FitError::Singular | FitError::IllConditioned { .. }),
+        "{e:?}"
+    );
     assert!(PointCovariance::weights(vec![1.0, 0.0]).is_none());
     assert!(PointCovariance::shared(&[1.0, -1.0], vec![vec![0.0], vec![0.0]], true).is_none());
 }

@@ -99,13 +99,14 @@ impl Series<'_> {
                 .collect();
             self.covariance(subset, &d, true)
         })
+        .ok()
     }
 
     /// Without a noise model: `V = s^2 I + U U'`, with `s^2` set so that `chi2 / dof = 1`
     /// (fixed point from the ordinary least-squares residual variance); ordinary least
     /// squares when that cannot be done.
     fn solve_unknown(&self, subset: &[usize], x: &[Vec<f64>], y: &[f64]) -> Option<Estimate> {
-        let ols = estimate::fit(x, y, &PointCovariance::unit(y.len()), MAX_CONDITION)?;
+        let ols = estimate::fit(x, y, &PointCovariance::unit(y.len()), MAX_CONDITION).ok()?;
         let mut s2 = ols.scale();
         let mut out = None;
         for _ in 0..8 {
@@ -115,7 +116,7 @@ impl Series<'_> {
             let Some(v) = self.covariance(subset, &vec![s2; y.len()], false) else {
                 break;
             };
-            let Some(g) = estimate::fit(x, y, &v, MAX_CONDITION) else {
+            let Ok(g) = estimate::fit(x, y, &v, MAX_CONDITION) else {
                 break;
             };
             let ratio = g.scale();

@@ -155,7 +155,7 @@ fn weighted_fit(
 ) -> Option<Estimate> {
     let y: Vec<f64> = rows.iter().map(|r| r.tau[c.index()]).collect();
     let Some(m) = noise else {
-        return estimate::fit(x, &y, &PointCovariance::unit(y.len()), MAX_CONDITION);
+        return estimate::fit(x, &y, &PointCovariance::unit(y.len()), MAX_CONDITION).ok();
     };
     estimate::reweighted(x, &y, y.clone(), 4, MAX_CONDITION, |at| {
         let w = rows
@@ -168,6 +168,7 @@ fn weighted_fit(
             .collect();
         PointCovariance::weights(w)
     })
+    .ok()
 }
 
 /// The regressors' estimates of a split fit (the columns after the speeds' indicators).
