@@ -325,6 +325,7 @@ const CASES: &[Case] = &[
     case(3, "rudder criteria heel nan", &[Put("cand.toml", "[criteria]\nmax_heel_deg = nan\n[[candidate]]\nchord_m = 0.07\nspan_m = 0.04\n")], &["rudder", "study", "--scenario", "s.toml", "--candidates", "cand.toml", "--draws", "2", "-o", "rs"], &["cand.toml", "max_heel_deg", "line"]),
     case(3, "rudder candidates missing", &[], &["rudder", "study", "--scenario", "s.toml", "--candidates", "none.toml", "--draws", "2", "-o", "rs"], &["none.toml"]),
     case(3, "rudder file without a rudder model", &[Json("example.json", strip_rudder)], &["rudder", "study", "--scenario", "s.toml", "--area", "0.0028", "--draws", "2", "-o", "rs"], &["example.json", "rudder model"]),
+    case(3, "rudder scenario analytic damping", &[Sub("s.toml", "damping = \"cfd\"", "damping = \"analytic\"")], &["rudder", "study", "--scenario", "s.toml", "--draws", "2", "-o", "rs"], &["s.toml", "cfd"]),
     case(3, "rudder grid stop zero", &[], &["rudder", "study", "--scenario", "s.toml", "--stop-deg", "0", "--draws", "2", "-o", "rs"], &["stop_deg"]),
     case(3, "rudder grid area text", &[], &["rudder", "study", "--scenario", "s.toml", "--area", "big", "--draws", "2", "-o", "rs"], &["--area"]),
     case(3, "rudder draws one", &[], &["rudder", "study", "--scenario", "s.toml", "--draws", "1", "-o", "rs"], &["--draws"]),

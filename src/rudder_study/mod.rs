@@ -32,6 +32,13 @@ pub use verdict::{Study, Verdict};
 /// fitted rudder models and the present rudder.
 pub fn bench(scenario: &Path, coefficients: Option<&Path>) -> Result<(Bench, Perturbation)> {
     let inputs = crate::simulate::read_inputs(scenario)?;
+    if inputs.scenario.damping != hydrosim::scenario::DampingChoice::Cfd {
+        return Err(Error::invalid(
+            scenario,
+            None,
+            "expected damping = \"cfd\": a candidate rudder scales the coefficient file's fitted rudder model",
+        ));
+    }
     let file = match coefficients {
         Some(p) => crate::simulate::read_coefficients(p)?,
         None => inputs.coefficients.clone().ok_or_else(|| {
@@ -92,7 +99,13 @@ pub fn bench(scenario: &Path, coefficients: Option<&Path>) -> Result<(Bench, Per
         length_m: xf - xa,
         rudder_sign: file.rudder_sign().sign,
     };
-    Ok((bench, Perturbation::new(&file, 1.0)))
+    let p = Perturbation::new(&file, 1.0);
+    // A model that cannot be built (a file whose measured derivatives hold the rudder's lift
+    // at drift) fails every flight: say so now, not as a page of undefined results.
+    let present = bench.present_design.clone();
+    let s = bench.scenario(fly::Run::Turn, &present);
+    bench.model(&s, Some(&present), &draw(&p, 0, None, &[]))?;
+    Ok((bench, p))
 }
 
 /// The candidates of `o`, with the present rudder's values for what they leave out.
