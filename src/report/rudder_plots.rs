@@ -89,16 +89,24 @@ fn draw(root: &super::Area<'_>, y_label: &str, curves: &[AreaCurve], limit: Opti
                 col.stroke_width(1),
             )])?;
         }
-        let nominal: Vec<(f64, f64)> = curve
+        // The nominal values joined between neighbours only: a candidate whose result is
+        // undefined (a turn that never reaches 180 degrees) breaks the line.
+        let runs: Vec<Vec<(f64, f64)>> = curve
             .points
-            .iter()
-            .filter(|p| p.nominal.is_finite())
-            .map(|p| (p.area_cm2, p.nominal))
+            .split(|p| !p.nominal.is_finite())
+            .filter(|r| !r.is_empty())
+            .map(|r| r.iter().map(|p| (p.area_cm2, p.nominal)).collect())
             .collect();
-        c.draw_series(LineSeries::new(nominal.clone(), col.stroke_width(2)))?
-            .label(format!("{}: nominal, 5-95 % shaded", curve.name))
-            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], col.stroke_width(3)));
-        c.draw_series(nominal.iter().map(|&q| Circle::new(q, 4, col.filled())))?;
+        for (k, run) in runs.iter().enumerate() {
+            let s = c.draw_series(LineSeries::new(run.clone(), col.stroke_width(2)))?;
+            if k == 0 {
+                s.label(format!("{}: nominal, 5-95 % shaded", curve.name))
+                    .legend(move |(x, y)| {
+                        PathElement::new([(x, y), (x + 20, y)], col.stroke_width(3))
+                    });
+            }
+            c.draw_series(run.iter().map(|&q| Circle::new(q, 4, col.filled())))?;
+        }
     }
     if let Some(l) = limit.filter(|l| l.is_finite()) {
         let (a, b) = (padded(x0, x1).start, padded(x0, x1).end);
