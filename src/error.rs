@@ -95,6 +95,15 @@ impl std::error::Error for Error {}
 /// Result with the pipeline's [`Error`].
 pub type Result<T> = std::result::Result<T, Error>;
 
+/// A TOML parse error of `text` (the file at `path`) as ours: its message at its 1-based
+/// line.
+pub fn toml_error(path: &Path, text: &str, e: &toml::de::Error) -> Error {
+    let line = e
+        .span()
+        .map(|sp| text[..sp.start.min(text.len())].matches('\n').count() + 1);
+    Error::format(path, line, e.message().to_string())
+}
+
 /// Parse a finite `f64` from a field, with the location for the error.
 pub fn parse_f64(field: &str, path: &Path, line: usize) -> Result<f64> {
     let t = field.trim();

@@ -176,17 +176,10 @@ pub struct Candidates {
 /// The most candidates a study flies.
 pub const MAX_CANDIDATES: usize = 400;
 
-/// The 1-based line of the TOML error `e` in `text`.
-fn error_line(text: &str, e: &toml::de::Error) -> Option<usize> {
-    e.span()
-        .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1)
-}
-
 impl Candidates {
     /// The candidates file `text` (at `path`, for errors), absent values from `present`.
     pub fn parse(text: &str, path: &Path, present: &RudderDesign) -> Result<Self> {
-        let f: File = toml::from_str(text)
-            .map_err(|e| Error::format(path, error_line(text, &e), e.message().to_string()))?;
+        let f: File = toml::from_str(text).map_err(|e| crate::error::toml_error(path, text, &e))?;
         let located = |m: String| {
             let line = hydrosim::keyline::leading_key(&m)
                 .and_then(|k| hydrosim::keyline::line_of(text, k));

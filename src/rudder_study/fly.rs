@@ -8,12 +8,12 @@
 use super::candidates::Candidate;
 use crate::error::{Error, Result};
 use crate::validate::draw::Draw;
-use crate::validate::results::{adaptive, APPROACH_S};
+use crate::validate::results::{adaptive, straight_running_unstable, APPROACH_S};
 use hydrosim::coefficients::rudder_model::RudderFit;
 use hydrosim::manoeuvres::{self as m, Manoeuvre};
 use hydrosim::rudder::{CandidateRudder, PlanformDrag, PresentRudder, RudderDesign, Scaling};
 use hydrosim::scenario::Scenario;
-use hydrosim::sim::{Commands, Model, Trajectory};
+use hydrosim::sim::{Model, Trajectory};
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -268,7 +268,7 @@ impl Bench {
                 );
                 f.set(Measure::StraightSpeed, Some(t.approach_speed));
             }
-            f.stable = straight_running_stable(&model, &tr);
+            f.stable = straight_running_unstable(&model, &tr).map(|u| !u);
             f.set(Measure::TurnHeel, largest_heel_deg(&tr, APPROACH_S));
         }
         if let Ok((_, tr)) = self.trajectory(Run::PullOut, design, draw) {
@@ -318,15 +318,4 @@ fn largest_heel_deg(tr: &Trajectory, t_e: f64) -> Option<f64> {
             rot[2][1].clamp(-1.0, 1.0).asin().abs().to_degrees()
         })
         .reduce(f64::max)
-}
-
-/// The straight-line criterion at the end of the approach: Some(true) when it says stable.
-fn straight_running_stable(model: &Model, tr: &Trajectory) -> Option<bool> {
-    let at = tr.rows.iter().rev().find(|r| r.t <= APPROACH_S)?;
-    let c = Commands {
-        thrust_n: tr.rows.first()?.thrust_n,
-        ..Commands::default()
-    };
-    let sr = model.straight_running(&at.state, &c).ok()?;
-    Some(sr.criterion_says_stable())
 }

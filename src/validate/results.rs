@@ -409,7 +409,7 @@ impl Bench {
 pub use super::peak::vertical_speed;
 
 /// The straight-line criterion at the end of the approach: Some(true) when it is negative.
-fn straight_running_unstable(model: &Model, tr: &Trajectory) -> Option<bool> {
+pub fn straight_running_unstable(model: &Model, tr: &Trajectory) -> Option<bool> {
     let at = tr.rows.iter().rev().find(|r| r.t <= APPROACH_S)?;
     let c = Commands {
         thrust_n: tr.rows.first()?.thrust_n,

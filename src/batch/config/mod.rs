@@ -245,12 +245,8 @@ impl BatchConfig {
 
     /// Parse `batch.toml` text and validate it.
     pub fn parse(text: &str, path: &Path) -> Result<Self> {
-        let cfg: BatchConfig = toml::from_str(text).map_err(|e| {
-            let line = e
-                .span()
-                .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
-            Error::format(path, line, e.message().to_string())
-        })?;
+        let cfg: BatchConfig =
+            toml::from_str(text).map_err(|e| crate::error::toml_error(path, text, &e))?;
         cfg.validate(path).map_err(|mut e| {
             if e.line.is_none() {
                 if let crate::error::ErrorKind::Invalid(m) | crate::error::ErrorKind::Format(m) =
