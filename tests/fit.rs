@@ -456,37 +456,51 @@ fn mirror_and_interpolation_identities_hold() {
     const S: [f64; 6] = [1.0, -1.0, 1.0, -1.0, 1.0, -1.0];
     assert_eq!(MIRROR, S);
     // One number by hand: at +5 deg (outside the measured -10..0), surge at 0.7 m/s gives
-    // the -5 deg surge set's forces with Y, K, N negated.
-    let s5 = f
-        .set_at(-5.0, VelocityAxis::U, Direction::Positive)
-        .unwrap();
+    // the rudder-0 surge set's forces plus the -5 deg set's increment over it with Y, K, N
+    // negated (the hull's own asymmetry at rudder 0, as measured, is kept).
+    let (s0, s5) = (
+        f.set_at(0.0, VelocityAxis::U, Direction::Positive).unwrap(),
+        f.set_at(-5.0, VelocityAxis::U, Direction::Positive)
+            .unwrap(),
+    );
     let t = f
         .damping([0.7, 0.0, 0.0, 0.0, 0.0, 0.0], 5.0_f64.to_radians())
         .unwrap();
     for i in 0..6 {
-        let by_hand = S[i] * (s5.linear[i] * 0.7 + s5.quadratic[i] * 0.49);
+        let at = |s: &hydrosim::coefficients::DampingSet| s.linear[i] * 0.7 + s.quadratic[i] * 0.49;
+        let by_hand = at(&s0) + S[i] * (at(&s5) - at(&s0));
         assert!(
             (t[i] - by_hand).abs() < 1e-12,
             "comp {i}: {} vs {by_hand}",
             t[i]
         );
     }
-    // tau(delta, nu) = S tau(-delta, S nu) for velocities in every direction.
+    // The rudder's increment mirrors: tau(delta, nu) - tau(0, nu) = S (tau(-delta, S nu) -
+    // tau(0, S nu)) for velocities in every direction; and the force is continuous where
+    // the rudder crosses 0.
     for nu in [
         [0.7, 0.0, 0.0, 0.0, 0.0, 0.0],
         [-0.4, 0.3, -0.2, 0.1, -0.05, 0.2],
         [0.2, -0.6, 0.5, -0.1, 0.1, -0.3],
     ] {
+        let snu: [f64; 6] = std::array::from_fn(|i| S[i] * nu[i]);
+        let (z, zs) = (f.damping(nu, 0.0).unwrap(), f.damping(snu, 0.0).unwrap());
         for delta in [5.0_f64, 7.5, 8.0, 10.0].map(f64::to_radians) {
             let t = f.damping(nu, delta).unwrap();
-            let snu: [f64; 6] = std::array::from_fn(|i| S[i] * nu[i]);
             let t2 = f.damping(snu, -delta).unwrap();
             for i in 0..6 {
                 assert!(
-                    (t[i] - S[i] * t2[i]).abs() < 1e-12,
+                    ((t[i] - z[i]) - S[i] * (t2[i] - zs[i])).abs() < 1e-12,
                     "delta {delta} comp {i}"
                 );
             }
+        }
+        let (a, b) = (
+            f.damping(nu, 1e-9_f64.to_radians()).unwrap(),
+            f.damping(nu, -1e-9_f64.to_radians()).unwrap(),
+        );
+        for i in 0..6 {
+            assert!((a[i] - b[i]).abs() < 1e-9, "comp {i}: {} vs {}", a[i], b[i]);
         }
     }
     assert!(f

@@ -385,7 +385,8 @@ fn a_turning_circle_on_measured_derivatives_matches_the_analytic_lift_they_were_
 fn a_coefficient_file_whose_positive_rudder_turns_to_port_flies_every_zig_zag() {
     // The committed example with every rudder angle's sign turned: the same CFD data as a
     // set-up whose positive rudder turns the bow to port. The zig-zags must reverse on the
-    // heading change to the side the data turn, and give the example's numbers.
+    // heading change to the side the data turn, and give the example's numbers (to the
+    // hull's own asymmetry at rudder 0).
     let root = crate::root();
     let mut f = CoefficientFile::read(&root.join("coefficients/example.json")).unwrap();
     assert!(f.rudder_sign().from_data && f.rudder_sign().sign == 1.0);
@@ -435,7 +436,22 @@ fn a_coefficient_file_whose_positive_rudder_turns_to_port_flies_every_zig_zag() 
     let (port, starboard) = (zigzags(&pages[0]), zigzags(&pages[1]));
     assert_eq!(port.len(), 2, "{}", pages[0]);
     assert!(port.iter().all(|l| !l.contains("not reached")), "{port:?}");
-    assert_eq!(port, starboard);
+    // The same numbers to the last printed digit but one: the rudder-0 sets are not exactly
+    // symmetric (measured), and only the rudder's increment over them is mirrored, so the
+    // two files' zig-zags fly the measured and the mirrored side in opposite orders.
+    let numbers = |l: &String| -> Vec<f64> {
+        l.split('|')
+            .skip(2)
+            .filter_map(|c| c.trim().parse::<f64>().ok())
+            .collect()
+    };
+    for (p, s) in port.iter().zip(&starboard) {
+        let (a, b) = (numbers(p), numbers(s));
+        assert!(a.len() == b.len() && !a.is_empty(), "{p} against {s}");
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x - y).abs() <= 0.011 + 0.005 * y.abs(), "{p} against {s}");
+        }
+    }
     assert!(pages[0].contains("turn the bow to port for a positive angle"));
 }
 

@@ -10,7 +10,11 @@
 //! Rudder angles between measured sets are interpolated linearly; an angle outside the
 //! measured range whose opposite is inside uses the hull's mirror symmetry in the x-z plane:
 //! `tau(delta, nu) = S tau(-delta, S nu)` with `S = diag(1, -1, 1, -1, 1, -1)` (v, p, r and
-//! Y, K, N change sign).
+//! Y, K, N change sign). When rudder 0 is measured, only the rudder's increment over the set
+//! at 0 is mirrored, `tau(delta, nu) = tau(0, nu) + S (tau(-delta, S nu) - tau(0, S nu))`:
+//! the set at 0 is never exactly symmetric, and mirroring it whole made the force jump where
+//! the rudder crosses 0 (an autopilot holding a heading chattered about it, at a
+//! thousandth of the integrator's usual step).
 
 pub mod added_mass;
 pub mod basis;

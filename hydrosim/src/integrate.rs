@@ -112,6 +112,10 @@ pub struct Tolerances {
     pub h_max: f64,
     /// Smallest step before giving up, s.
     pub h_min: f64,
+    /// The most steps (accepted and rejected) one call may try before giving up: what bounds
+    /// the cost of a stiff or chattering system, whose steps would otherwise shrink towards
+    /// `h_min` for as long as the interval lasts.
+    pub max_steps: usize,
 }
 
 impl Default for Tolerances {
@@ -121,22 +125,35 @@ impl Default for Tolerances {
             atol: 1e-8,
             h_max: 0.1,
             h_min: 1e-10,
+            max_steps: usize::MAX,
         }
     }
 }
 
-/// The adaptive integrator could not meet the tolerance above the smallest step.
+/// Why the adaptive integrator gave up.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("Dormand-Prince step fell below {h_min} s at t = {t} s")]
-pub struct StepTooSmall {
-    /// Time, s.
-    pub t: f64,
-    /// The smallest step allowed, s.
-    pub h_min: f64,
+pub enum StepFailure {
+    /// It could not meet the tolerance above the smallest step.
+    #[error("Dormand-Prince step fell below {h_min} s at t = {t} s")]
+    TooSmall {
+        /// Time, s.
+        t: f64,
+        /// The smallest step allowed, s.
+        h_min: f64,
+    },
+    /// It tried its budget of steps ([`Tolerances::max_steps`]) before the interval's end.
+    #[error("Dormand-Prince took its budget of {steps} steps by t = {t} s (a stiff or chattering system)")]
+    Budget {
+        /// Time reached, s.
+        t: f64,
+        /// The steps tried.
+        steps: usize,
+    },
 }
 
 /// Integrate adaptively from `t0` to exactly `t1`. `h` is the step to try first and returns
-/// the step to try next. Also returns the number of accepted steps.
+/// the step to try next. Also returns the number of steps tried (accepted and rejected),
+/// at most `tol.max_steps`.
 pub fn dp45<const N: usize>(
     f: &mut impl FnMut(f64, &[f64; N]) -> [f64; N],
     t0: f64,
@@ -144,11 +161,14 @@ pub fn dp45<const N: usize>(
     y0: [f64; N],
     h: &mut f64,
     tol: &Tolerances,
-) -> Result<([f64; N], usize), StepTooSmall> {
+) -> Result<([f64; N], usize), StepFailure> {
     let mut t = t0;
     let mut y = y0;
     let mut steps = 0;
     while t < t1 {
+        if steps >= tol.max_steps {
+            return Err(StepFailure::Budget { t, steps });
+        }
         let remaining = t1 - t;
         let mut hs = h.min(tol.h_max).max(tol.h_min);
         let last = hs >= remaining;
@@ -156,6 +176,7 @@ pub fn dp45<const N: usize>(
             hs = remaining;
         }
         let (y5, err) = dp45_step(f, t, &y, hs);
+        steps += 1;
         let mut e2 = 0.0;
         for i in 0..N {
             let sc = tol.atol + tol.rtol * y[i].abs().max(y5[i].abs());
@@ -170,14 +191,13 @@ pub fn dp45<const N: usize>(
         if e <= 1.0 {
             t = if last { t1 } else { t + hs };
             y = y5;
-            steps += 1;
             if !last {
                 *h = hs * factor;
             }
         } else {
             *h = hs * factor.min(1.0);
             if *h < tol.h_min {
-                return Err(StepTooSmall {
+                return Err(StepFailure::TooSmall {
                     t,
                     h_min: tol.h_min,
                 });

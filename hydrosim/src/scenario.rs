@@ -194,6 +194,10 @@ pub struct Scenario {
     pub tolerance: [f64; 2],
     /// Largest Dormand-Prince step, s.
     pub max_step_s: f64,
+    /// The most Dormand-Prince steps (accepted and rejected) the run may try; a run that
+    /// needs more fails, naming the time it reached (default and largest [`MAX_STEPS`]).
+    /// What bounds the cost of a stiff or chattering model.
+    pub max_steps: f64,
     /// Damping model.
     pub damping: DampingChoice,
     /// Coefficient file for `damping = "cfd"`, relative to the scenario file.
@@ -237,6 +241,7 @@ impl Default for Scenario {
             step_s: 0.005,
             tolerance: [1e-7, 1e-9],
             max_step_s: 0.05,
+            max_steps: MAX_STEPS,
             damping: DampingChoice::Cfd,
             coefficients: None,
             analytic: DragModel {
@@ -345,6 +350,13 @@ impl Scenario {
         if self.integrator == IntegratorChoice::Dp45 && (fewest.is_nan() || fewest > MAX_STEPS) {
             return Err(format!(
                 "max_step_s: duration_s / max_step_s = {fewest:.3e} Dormand-Prince steps at least, beyond the cap of {MAX_STEPS:.0e}: raise max_step_s"
+            )
+            .into());
+        }
+        if !(self.max_steps >= 1.0 && self.max_steps <= MAX_STEPS) {
+            return Err(format!(
+                "max_steps = {}: expected 1 to {MAX_STEPS:.0e} Dormand-Prince steps",
+                self.max_steps
             )
             .into());
         }

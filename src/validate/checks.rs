@@ -187,6 +187,9 @@ pub fn iteration7(cfd: &Nominal, analytic: &Nominal, speed: Option<&Spread>) -> 
 pub struct Turns {
     /// `(rudder_deg, trajectory)` for 0, -5, -7.5, -10 and +10 degrees.
     pub runs: Vec<(f64, Trajectory)>,
+    /// The coefficient file's rudder sign (`hydrosim::coefficients::rudder_sign::RudderSign`): +1 when a
+    /// positive angle turns the bow to starboard (the report's convention), -1 to port.
+    pub rudder_sign: f64,
 }
 
 /// The turning-circle checks: every rudder turns the bow to its side, tighter with more
@@ -203,9 +206,16 @@ pub fn turns(t: &Turns, td: Option<&Spread>) -> Vec<Check> {
         .map(|d| (d, circle(d).and_then(|c| c.tactical_diameter)))
         .collect();
     let ordered = tds.iter().all(|(_, v)| v.is_some()) && tds.windows(2).all(|w| w[1].1 < w[0].1);
-    let port = [-5.0, -7.5, -10.0]
+    // A negative rudder turns the bow to port (yaw rate < 0) in the report's convention,
+    // to starboard in a file whose rudder sets say the opposite.
+    let to_its_side = [-5.0, -7.5, -10.0]
         .into_iter()
-        .all(|d| circle(d).is_some_and(|c| c.yaw_rate < 0.0));
+        .all(|d| circle(d).is_some_and(|c| c.yaw_rate * t.rudder_sign < 0.0));
+    let side = if t.rudder_sign < 0.0 {
+        "starboard (the file's rudder sets turn the bow to port for a positive angle)"
+    } else {
+        "port"
+    };
     let list: Vec<String> = tds
         .iter()
         .map(|(d, v)| {
@@ -228,8 +238,8 @@ pub fn turns(t: &Turns, td: Option<&Spread>) -> Vec<Check> {
             name: "turning circles at -5, -7.5, -10 deg".into(),
             reference: "\"the surface navigation model demonstrates the turning on the surface brought about by a combination of thruster and rudder\"; no diameters are given (iteration 6)".into(),
             value: format!("tactical diameters {}{}", list.join(", "), interval(td, 2)),
-            criterion: "every negative rudder turns the bow to port, the tactical diameter shrinking as the rudder grows: the only quantitative statement the report allows".into(),
-            pass: ordered && port,
+            criterion: format!("every negative rudder turns the bow to {side}, the tactical diameter shrinking as the rudder grows: the only quantitative statement the report allows"),
+            pass: ordered && to_its_side,
         },
         Check {
             name: "port and starboard symmetry at 10 deg".into(),

@@ -106,6 +106,11 @@ impl MonteCarlo {
         Spread::of(&v)
     }
 
+    /// Draws with a run stopped by its step budget.
+    pub fn over_budget(&self) -> usize {
+        self.outcomes.iter().filter(|o| o.over_budget > 0).count()
+    }
+
     /// Fraction of the draws whose straight-line criterion says unstable (of those where it
     /// was evaluated).
     pub fn unstable_fraction(&self) -> f64 {

@@ -133,7 +133,10 @@ fn surface_checks(
             runs.push((d, tr));
         }
         out_checks.extend(checks::turns(
-            &checks::Turns { runs },
+            &checks::Turns {
+                runs,
+                rudder_sign: sign,
+            },
             sp(Quantity::TacticalDiameter).as_ref(),
         ));
         let zz = checks::manoeuvre(
@@ -311,6 +314,18 @@ fn monte_carlo_section(md: &mut String, v: &Validation) {
         v.all.settings.seed,
         100.0 * v.fitted.unstable_fraction(),
         100.0 * v.all.unstable_fraction(),
+    );
+    let _ = writeln!(
+        md,
+        "Each run of a draw may try at most {:.0} integration steps (the draw's cost bound): {} fitted and {} all-source draws had a run stopped there, its results undefined{}.\n",
+        super::results::DRAW_MAX_STEPS,
+        v.fitted.over_budget(),
+        v.all.over_budget(),
+        if v.fitted.over_budget() + v.all.over_budget() > 0 {
+            " (a stiff or chattering model: the runs' undefined share below says which results it took)"
+        } else {
+            ""
+        }
     );
     for (name, mc) in [("fitted", &v.fitted), ("all-source", &v.all)] {
         let u = super::montecarlo::unsettled(&mc.outcomes, mc.settings.rel_tol);

@@ -28,6 +28,11 @@ pub const DRAW_MAX_STEP_S: f64 = 0.2;
 pub const DRAW_WATCH_S: f64 = 0.02;
 /// The draws' output rate, Hz (crossing times are interpolated between rows).
 pub const DRAW_OUTPUT_HZ: f64 = 2.0;
+/// The most Dormand-Prince steps a draw's run may try: what bounds a draw's cost. A run takes
+/// 1 600 to 6 200 here (the 430 s turning circle the most), about 3.2 microseconds each, so
+/// a draw of five runs costs at most about 0.8 s and usually 0.04 s. (A chattering model took
+/// 100 000 before the rudder's mirror was made continuous at 0.)
+pub const DRAW_MAX_STEPS: f64 = 50_000.0;
 
 /// A result the Monte Carlo reports.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -160,6 +165,9 @@ pub struct Outcome {
     pub values: Vec<Option<f64>>,
     /// The straight-line criterion at the approach speed is negative (None: not run).
     pub unstable: Option<bool>,
+    /// Runs of this draw stopped by their step budget ([`DRAW_MAX_STEPS`]; their results
+    /// are undefined).
+    pub over_budget: u8,
 }
 
 impl Outcome {
@@ -220,6 +228,7 @@ pub fn adaptive(mut s: Scenario) -> Scenario {
     s.max_step_s = DRAW_MAX_STEP_S;
     s.step_s = DRAW_WATCH_S;
     s.output_rate_hz = DRAW_OUTPUT_HZ;
+    s.max_steps = DRAW_MAX_STEPS;
     s
 }
 
@@ -335,13 +344,21 @@ impl Bench {
     /// undefined rather than stopping the Monte Carlo.
     pub fn outcome(&self, draw: &Draw) -> Outcome {
         let mut values = vec![None; Quantity::ALL.len()];
-        let mut unstable = None;
+        let (mut unstable, mut over_budget) = (None, 0);
         for (k, (kind, _)) in self.runs.iter().enumerate() {
             let Ok(model) = self.model(k, draw) else {
                 continue;
             };
-            let Ok(tr) = hydrosim::sim::run(&self.runs[k].1, &model) else {
-                continue;
+            let tr = match hydrosim::sim::run(&self.runs[k].1, &model) {
+                Ok(tr) => tr,
+                Err(e) => {
+                    use hydrosim::integrate::StepFailure;
+                    over_budget += u8::from(matches!(
+                        e,
+                        hydrosim::sim::SimError::Step(StepFailure::Budget { .. })
+                    ));
+                    continue;
+                }
             };
             for (q, v) in self.measure(*kind, &tr) {
                 values[q as usize] = v;
@@ -350,7 +367,11 @@ impl Bench {
                 unstable = straight_running_unstable(&model, &tr);
             }
         }
-        Outcome { values, unstable }
+        Outcome {
+            values,
+            unstable,
+            over_budget,
+        }
     }
 
     /// The quantities of run `kind` read off its trajectory.

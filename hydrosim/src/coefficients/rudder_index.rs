@@ -98,17 +98,7 @@ impl RudderIndex {
         let within = |d: f64, tol: f64| d >= lo - tol && d <= hi + tol;
         let inside = |d: f64| within(d, 1e-12);
         if !inside(rudder_deg) && within(-rudder_deg, RANGE_EDGE_DEG) {
-            // tau(delta, nu) = S tau(-delta, S nu): nu_j flips with S_j.
-            let m_j = MIRROR[axis.index()];
-            let d2 = if m_j < 0.0 { dir.opposite() } else { dir };
-            let s = self.set_at(file, -rudder_deg, axis, d2)?;
-            return Ok(DampingSet {
-                rudder_deg,
-                axis,
-                direction: dir,
-                linear: std::array::from_fn(|i| MIRROR[i] * m_j * s.linear[i]),
-                quadratic: std::array::from_fn(|i| MIRROR[i] * m_j * s.quadratic[i]),
-            });
+            return self.mirrored(file, rudder_deg, axis, dir, inside(0.0));
         }
         if !within(rudder_deg, RANGE_EDGE_DEG) {
             return Err(missing);
@@ -136,6 +126,51 @@ impl RudderIndex {
             direction: dir,
             linear: std::array::from_fn(|i| (1.0 - w) * s0.linear[i] + w * s1.linear[i]),
             quadratic: std::array::from_fn(|i| (1.0 - w) * s0.quadratic[i] + w * s1.quadratic[i]),
+        })
+    }
+
+    /// The set at `rudder_deg`, outside the measured range, from the measured set at
+    /// `-rudder_deg` by the x-z symmetry `tau(delta, nu) = S tau(-delta, S nu)` (`nu_j` flips
+    /// with `S_j`). When rudder 0 is in the measured range (`zero_measured`), only the
+    /// rudder's increment over the set at 0 is mirrored and the set at 0 is kept as measured:
+    /// a measured set at 0 is never exactly symmetric (noise, a misaligned model), and
+    /// mirroring it whole would make the force jump where the rudder crosses 0, which an
+    /// autopilot holding a heading does all the time.
+    fn mirrored(
+        &self,
+        file: &CoefficientFile,
+        rudder_deg: f64,
+        axis: VelocityAxis,
+        dir: Direction,
+        zero_measured: bool,
+    ) -> Result<DampingSet, CoefficientError> {
+        let m_j = MIRROR[axis.index()];
+        let d2 = if m_j < 0.0 { dir.opposite() } else { dir };
+        let s = self.set_at(file, -rudder_deg, axis, d2)?;
+        let sign: [f64; 6] = std::array::from_fn(|i| MIRROR[i] * m_j);
+        let (linear, quadratic) = if zero_measured {
+            let (z, zm) = (
+                self.set_at(file, 0.0, axis, dir)?,
+                self.set_at(file, 0.0, axis, d2)?,
+            );
+            (
+                std::array::from_fn(|i| z.linear[i] + sign[i] * (s.linear[i] - zm.linear[i])),
+                std::array::from_fn(|i| {
+                    z.quadratic[i] + sign[i] * (s.quadratic[i] - zm.quadratic[i])
+                }),
+            )
+        } else {
+            (
+                std::array::from_fn(|i| sign[i] * s.linear[i]),
+                std::array::from_fn(|i| sign[i] * s.quadratic[i]),
+            )
+        };
+        Ok(DampingSet {
+            rudder_deg,
+            axis,
+            direction: dir,
+            linear,
+            quadratic,
         })
     }
 

@@ -211,8 +211,8 @@ fn integrate_interval(
     cmd: Commands,
     (t, next): (f64, f64),
     y: &State,
-    h_dp: &mut f64,
-    inertia: &mut InertiaCache,
+    (h_dp, inertia): (&mut f64, &mut InertiaCache),
+    budget: usize,
 ) -> Result<(State, usize), SimError> {
     let mut failure: Option<SimError> = None;
     let mut f = |tt: f64, yy: &[f64; NSTATE]| -> [f64; NSTATE] {
@@ -236,6 +236,7 @@ fn integrate_interval(
                 atol: s.tolerance[1],
                 h_max: s.max_step_s,
                 h_min: 1e-9,
+                max_steps: budget,
             };
             integrate::dp45(&mut f, t, next, y0, h_dp, &tol)?
         }
@@ -248,6 +249,19 @@ fn integrate_interval(
         return Err(SimError::NotFinite(next));
     }
     Ok((y1, steps))
+}
+
+/// A run's budget error with the steps of its earlier intervals counted in.
+fn with_steps_before(e: SimError, before: usize) -> SimError {
+    match e {
+        SimError::Step(integrate::StepFailure::Budget { t, steps }) => {
+            SimError::Step(integrate::StepFailure::Budget {
+                t,
+                steps: before + steps,
+            })
+        }
+        e => e,
+    }
 }
 
 /// Run a scenario on a model.
@@ -311,8 +325,18 @@ pub fn run(s: &Scenario, model: &Model) -> Result<Trajectory, SimError> {
             };
             next = next.min(t + watch);
         }
-        let (y1, n) =
-            integrate_interval(s, model, act.cmd, (t, next), &y, &mut h_dp, &mut inertia)?;
+        // What is left of the run's step budget (Dormand-Prince only).
+        let budget = (s.max_steps as usize).saturating_sub(steps);
+        let (y1, n) = integrate_interval(
+            s,
+            model,
+            act.cmd,
+            (t, next),
+            &y,
+            (&mut h_dp, &mut inertia),
+            budget,
+        )
+        .map_err(|e| with_steps_before(e, steps))?;
         y = y1;
         steps += n;
         t = next;

@@ -24,7 +24,7 @@ pub enum SimError {
     Singular(f64),
     /// The adaptive integrator failed.
     #[error(transparent)]
-    Step(#[from] integrate::StepTooSmall),
+    Step(#[from] integrate::StepFailure),
     /// The state is no longer finite.
     #[error("the state is not finite at t = {0} s")]
     NotFinite(f64),
@@ -108,7 +108,7 @@ pub struct Row {
 pub struct Trajectory {
     /// Rows at the output rate.
     pub rows: Vec<Row>,
-    /// Integrator steps taken.
+    /// Integrator steps tried (with Dormand-Prince, rejected ones included).
     pub steps: usize,
 }
 

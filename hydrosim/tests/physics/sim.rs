@@ -164,6 +164,7 @@ fn rk4_has_order_4_and_dormand_prince_order_5() {
         atol: 1e-12,
         h_max: 1.0,
         h_min: 1e-12,
+        max_steps: usize::MAX,
     };
     let mut h = 0.1;
     let (y, steps) = integrate::dp45(&mut f, 0.0, 10.0, [1.0, 0.0], &mut h, &tol).unwrap();
@@ -171,6 +172,18 @@ fn rk4_has_order_4_and_dormand_prince_order_5() {
         (y[0] - 10f64.cos()).abs() < 1e-7 && steps > 10,
         "{y:?} in {steps} steps"
     );
+    // With a budget below what the interval needs, it stops there and says where.
+    let tight = Tolerances {
+        max_steps: steps / 2,
+        ..tol
+    };
+    let mut h = 0.1;
+    match integrate::dp45(&mut f, 0.0, 10.0, [1.0, 0.0], &mut h, &tight) {
+        Err(integrate::StepFailure::Budget { t, steps: tried }) => {
+            assert!(tried == steps / 2 && t > 0.0 && t < 10.0, "{t} {tried}")
+        }
+        other => panic!("expected the budget to stop it, got {other:?}"),
+    }
 }
 
 fn base_scenario() -> Scenario {
@@ -255,6 +268,21 @@ fn the_quaternion_keeps_unit_norm_and_both_integrators_agree_on_a_dive() {
     eprintln!("quaternion norm error {worst_norm:.1e}; RK4 vs DP45 depth difference {worst_diff:.1e} m; steps {} vs {}", rk.steps, dp.steps);
     assert!(worst_norm < 1e-9, "{worst_norm}");
     assert!(worst_diff < 5e-3, "{worst_diff}");
+    // A step budget below what the dive needs stops it there, with the steps counted over
+    // every interval before the one it stopped in.
+    s.max_steps = (dp.steps / 3) as f64;
+    match sim::run(&s, &m) {
+        Err(sim::SimError::Step(hydrosim::integrate::StepFailure::Budget { t, steps })) => {
+            assert!(
+                steps == dp.steps / 3 && t > 0.0 && t < s.duration_s,
+                "{t} {steps}"
+            )
+        }
+        other => panic!("expected the step budget to stop the dive, got {other:?}"),
+    }
+    s.max_steps = 0.0;
+    let e = s.validate().unwrap_err().to_string();
+    assert!(e.contains("max_steps = 0"), "{e}");
 }
 
 #[test]
