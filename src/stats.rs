@@ -149,16 +149,10 @@ pub fn chi2_upper_p(chi2: f64, dof: f64) -> f64 {
 
 /// The two-sided critical value t with P(|T| > t) = alpha (bisection on the CDF).
 pub fn t_critical(alpha: f64, dof: f64) -> f64 {
-    let (mut lo, mut hi) = (0.0, 1e6);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if t_two_sided_p(mid, dof) > alpha {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    0.5 * (lo + hi)
+    use hydrosim::numerics::{bisect, Until};
+    bisect(0.0, 1e6, Until::Steps(200), |t| {
+        t_two_sided_p(t, dof) > alpha
+    })
 }
 
 #[cfg(test)]

@@ -66,34 +66,6 @@ pub fn coriolis_force(m: &Mat6, nu: &[f64; 6]) -> [f64; 6] {
     [a[0], a[1], a[2], b[0] + c[0], b[1] + c[1], b[2] + c[2]]
 }
 
-/// Solve `m x = b` by Gaussian elimination with partial pivoting; `None` if singular.
-pub fn solve6(m: &Mat6, b: &[f64; 6]) -> Option<[f64; 6]> {
-    let mut a = *m;
-    let mut x = *b;
-    for col in 0..6 {
-        let piv = (col..6).max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))?;
-        if a[piv][col].abs() < 1e-300 {
-            return None;
-        }
-        a.swap(col, piv);
-        x.swap(col, piv);
-        for r in col + 1..6 {
-            let f = a[r][col] / a[col][col];
-            if f != 0.0 {
-                for c in col..6 {
-                    a[r][c] -= f * a[col][c];
-                }
-                x[r] -= f * x[col];
-            }
-        }
-    }
-    for col in (0..6).rev() {
-        let s: f64 = (col + 1..6).map(|c| a[col][c] * x[c]).sum();
-        x[col] = (x[col] - s) / a[col][col];
-    }
-    Some(x)
-}
-
 /// Unit quaternion `[w, x, y, z]` (body to world) to rotation matrix.
 pub fn rotation(q: &[f64; 4]) -> Mat3 {
     let n = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt();
@@ -211,13 +183,5 @@ mod tests {
         // Pitch up: the nose (body x) points up, i.e. to negative world z.
         let r = rotation(&quaternion_from_euler(0.0, 0.5, 0.0));
         assert!(r[2][0] < 0.0);
-        let mut a = [[1.0; 6]; 6];
-        for (i, row) in a.iter_mut().enumerate() {
-            row[i] = 10.0 + i as f64;
-        }
-        let b = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0];
-        let x = solve6(&a, &b).unwrap();
-        let back = mat_vec(&a, &x);
-        assert!((0..6).all(|i| (back[i] - b[i]).abs() < 1e-12));
     }
 }

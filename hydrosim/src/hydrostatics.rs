@@ -292,16 +292,9 @@ pub trait Displacement {
     /// may converge faster.
     fn depth_for_volume(&self, theta: f64, volume: f64) -> f64 {
         let rb = self.bounding_radius();
-        let (mut lo, mut hi) = (-rb, rb);
-        for _ in 0..100 {
-            let m = 0.5 * (lo + hi);
-            if self.submerged(m, theta).volume < volume {
-                lo = m;
-            } else {
-                hi = m;
-            }
-        }
-        0.5 * (lo + hi)
+        crate::numerics::bisect(-rb, rb, crate::numerics::Until::Steps(100), |m| {
+            self.submerged(m, theta).volume < volume
+        })
     }
 }
 
@@ -354,16 +347,9 @@ pub fn equilibrium<B: Displacement + ?Sized>(
         let f = offset(t);
         // Stable: the offset falls through zero as theta increases.
         if prev.1 > 0.0 && f <= 0.0 {
-            let (mut lo, mut hi) = (prev.0, t);
-            for _ in 0..60 {
-                let m = 0.5 * (lo + hi);
-                if offset(m) > 0.0 {
-                    lo = m;
-                } else {
-                    hi = m;
-                }
-            }
-            let root = 0.5 * (lo + hi);
+            let root = crate::numerics::bisect(prev.0, t, crate::numerics::Until::Steps(60), |m| {
+                offset(m) > 0.0
+            });
             if best.is_none_or(|b| root.abs() < b.abs()) {
                 best = Some(root);
             }

@@ -15,7 +15,7 @@
 //!
 //! Modules: [`frame`] (axes, directions, vector helpers), [`analytic`] (the report's textbook
 //! drag model), [`added_mass`] (the hull's added mass by [`panel`], the potential-flow panel
-//! method, or by strip theory), [`linalg`] (LU for the panel method), [`quadrature`] (Gauss-Legendre), [`coefficients`] (damping sets keyed by velocity axis, direction and rudder
+//! method, or by strip theory), [`numerics`] (the dense factorisations, minimisers and root finders both crates use), [`quadrature`] (Gauss-Legendre), [`coefficients`] (damping sets keyed by velocity axis, direction and rudder
 //! angle), [`hull`] (axisymmetric hull profiles; offsets by [`pchip`]), [`hydrostatics`] (displaced volume and
 //! centre of buoyancy by quadrature, equilibrium), [`table`] (the buoyancy lookup table),
 //! [`dynamics`] (M_RB, C_RB, C_A, kinematics), [`robot`] (parameters and actuators),
@@ -44,8 +44,8 @@ pub mod input;
 pub mod integrate;
 pub mod keyline;
 pub mod lift;
-pub mod linalg;
 pub mod manoeuvres;
+pub mod numerics;
 pub mod panel;
 pub mod pchip;
 pub mod quadrature;

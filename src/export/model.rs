@@ -100,27 +100,17 @@ impl Body {
 /// smallest pivot relative to the largest diagonal entry, negative when it fails.
 pub fn added_mass_margin(body: &Body, m_a: &Mat6) -> f64 {
     let m_rb = body.rigid_body_mass();
-    let mut a: Mat6 = std::array::from_fn(|i| std::array::from_fn(|j| m_rb[i][j] - m_a[i][j]));
+    let a: Vec<f64> = (0..36)
+        .map(|k| m_rb[k / 6][k % 6] - m_a[k / 6][k % 6])
+        .collect();
     let scale = (0..6)
         .map(|k| m_rb[k][k].abs())
         .fold(0.0, f64::max)
         .max(1e-300);
-    let mut smallest = f64::INFINITY;
-    for k in 0..6 {
-        let pivot = a[k][k];
-        smallest = smallest.min(pivot / scale);
-        if pivot <= 0.0 {
-            return smallest;
-        }
-        let row_k = a[k];
-        for row in a.iter_mut().skip(k + 1) {
-            let l = row[k] / pivot;
-            for (v, rk) in row.iter_mut().zip(row_k).skip(k) {
-                *v -= l * rk;
-            }
-        }
-    }
-    smallest
+    hydrosim::numerics::cholesky_pivots(&a, 6)
+        .into_iter()
+        .map(|p| p / scale)
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// What an export writes: the file's text and the notes to print.

@@ -4,6 +4,7 @@
 
 use hydrosim::coefficients::{NoiseModel, UncertaintyBasis, UncertaintyScale};
 use hydrosim::frame::{ForceComponent, LoadKind};
+use hydrosim::numerics::nelder_mead;
 
 /// A point of a final fit, for the noise model: fitted value, residual and leverage.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -216,8 +217,8 @@ pub fn estimate_noise(
         (0.5 * r0).max(1e-12).ln(),
     ];
     start.extend(factors.iter().map(|_| 0.0));
-    let mut phi = nelder_mead(&nll, start, 1.0);
-    phi = nelder_mead(&nll, phi, 0.1);
+    let mut phi = nelder_mead(&nll, start, 1.0).x;
+    phi = nelder_mead(&nll, phi, 0.1).x;
     let fl = floors(&phi);
     Some(NoiseModel {
         floor_force_n: if has[0] { fl[0] } else { 0.0 },
@@ -269,71 +270,6 @@ fn rms(v: impl Iterator<Item = f64>) -> f64 {
     } else {
         (s / n as f64).sqrt()
     }
-}
-
-/// Minimise `f` over `x0.len()` variables by Nelder-Mead from `x0` with an initial simplex
-/// of edge `step` (standard coefficients; 2000 evaluations per variable at most, at least
-/// 6000).
-fn nelder_mead(f: &dyn Fn(&[f64]) -> f64, x0: Vec<f64>, step: f64) -> Vec<f64> {
-    let n = x0.len();
-    let mut pts: Vec<(Vec<f64>, f64)> = (0..=n)
-        .map(|k| {
-            let mut x = x0.clone();
-            if k > 0 {
-                x[k - 1] += step;
-            }
-            let v = f(&x);
-            (x, v)
-        })
-        .collect();
-    let mut evals = n + 1;
-    let max_evals = (2000 * n).max(6000);
-    while evals < max_evals {
-        pts.sort_by(|a, b| a.1.total_cmp(&b.1));
-        let spread = (pts[n].1 - pts[0].1).abs();
-        let size = (0..n)
-            .map(|j| {
-                (1..=n)
-                    .map(|k| (pts[k].0[j] - pts[0].0[j]).abs())
-                    .fold(0.0, f64::max)
-            })
-            .fold(0.0, f64::max);
-        if spread <= 1e-12 * pts[0].1.abs().max(1.0) && size < 1e-9 {
-            break;
-        }
-        let c: Vec<f64> = (0..n)
-            .map(|j| (0..n).map(|k| pts[k].0[j]).sum::<f64>() / n as f64)
-            .collect();
-        let worst = pts[n].0.clone();
-        let at = |t: f64| -> Vec<f64> { (0..n).map(|j| c[j] + t * (worst[j] - c[j])).collect() };
-        let xr = at(-1.0);
-        let fr = f(&xr);
-        evals += 1;
-        if fr < pts[0].1 {
-            let xe = at(-2.0);
-            let fe = f(&xe);
-            evals += 1;
-            pts[n] = if fe < fr { (xe, fe) } else { (xr, fr) };
-        } else if fr < pts[n - 1].1 {
-            pts[n] = (xr, fr);
-        } else {
-            let xc = if fr < pts[n].1 { at(-0.5) } else { at(0.5) };
-            let fc = f(&xc);
-            evals += 1;
-            if fc < pts[n].1.min(fr) {
-                pts[n] = (xc, fc);
-            } else {
-                let best = pts[0].0.clone();
-                for p in pts.iter_mut().skip(1) {
-                    p.0 = (0..n).map(|j| best[j] + 0.5 * (p.0[j] - best[j])).collect();
-                    p.1 = f(&p.0);
-                }
-                evals += n;
-            }
-        }
-    }
-    pts.sort_by(|a, b| a.1.total_cmp(&b.1));
-    pts.swap_remove(0).0
 }
 
 #[cfg(test)]

@@ -25,6 +25,7 @@ use hydrosim::coefficients::manoeuvring::Plane;
 use hydrosim::coefficients::{CoefficientFile, SetSource};
 use hydrosim::frame::ForceComponent;
 use hydrosim::lift::{BodyLift, Lift, LiftSettings};
+use hydrosim::numerics::Cholesky;
 use hydrosim::robot::Robot;
 
 /// Where an input's uncertainty comes from.
@@ -248,24 +249,11 @@ pub struct Perturbation {
     pub scale: f64,
 }
 
-/// The lower Cholesky factor of a symmetric positive semi-definite matrix; a pivot that is
-/// not positive (a term held at 0, or rounding) gives a zero column.
-pub fn cholesky(a: &[Vec<f64>]) -> Vec<Vec<f64>> {
-    let n = a.len();
-    let mut l = vec![vec![0.0; n]; n];
-    for j in 0..n {
-        let d = a[j][j] - (0..j).map(|k| l[j][k] * l[j][k]).sum::<f64>();
-        if d.is_nan() || d <= 1e-300 * a[j][j].abs().max(1e-300) || !d.is_finite() {
-            continue;
-        }
-        let djj = d.sqrt();
-        l[j][j] = djj;
-        for i in j + 1..n {
-            let s = a[i][j] - (0..j).map(|k| l[i][k] * l[j][k]).sum::<f64>();
-            l[i][j] = s / djj;
-        }
-    }
-    l
+/// The lower Cholesky factor of the square covariance `a` (positive semi-definite: a term
+/// held at 0 gives a zero column).
+fn factor(a: &[Vec<f64>]) -> Cholesky {
+    let flat: Vec<f64> = a.iter().flatten().copied().collect();
+    Cholesky::semidefinite(&flat, a.len())
 }
 
 impl Perturbation {
@@ -276,9 +264,8 @@ impl Perturbation {
         if let Some(m) = &file.manoeuvring {
             for (pi, pf) in m.planes.iter().enumerate() {
                 for (fi, f) in pf.fits.iter().enumerate() {
-                    let l = cholesky(&f.covariance);
-                    let n = f.values.len();
-                    let columns = (0..n).map(|k| l.iter().map(|row| row[k]).collect::<Vec<f64>>());
+                    let l = factor(&f.covariance);
+                    let columns = (0..l.order()).map(|k| l.column(k));
                     for step in columns {
                         if step.iter().any(|v| *v != 0.0) {
                             inputs.push(Input {
@@ -429,9 +416,8 @@ fn series_inputs(file: &CoefficientFile, inputs: &mut Vec<Input>) {
                 continue;
             }
             let [a, b] = st.std_error;
-            let cov = vec![vec![a * a, st.cov_lq], vec![st.cov_lq, b * b]];
-            let l = cholesky(&cov);
-            for step in [[l[0][0], l[1][0]], [l[0][1], l[1][1]]] {
+            let l = Cholesky::semidefinite(&[a * a, st.cov_lq, st.cov_lq, b * b], 2);
+            for step in [[l.at(0, 0), l.at(1, 0)], [l.at(0, 1), l.at(1, 1)]] {
                 if step.iter().all(|v| *v == 0.0 || !v.is_finite()) {
                     continue;
                 }
@@ -463,27 +449,5 @@ fn dissipative(file: &mut CoefficientFile, nominal: &CoefficientFile) {
         if n.set.quadratic[i] <= 0.0 {
             fs.set.quadratic[i] = fs.set.quadratic[i].min(0.0);
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn cholesky_reproduces_the_matrix_and_skips_a_zero_pivot() {
-        let a = vec![
-            vec![4.0, 2.0, 0.0],
-            vec![2.0, 5.0, 0.0],
-            vec![0.0, 0.0, 0.0],
-        ];
-        let l = cholesky(&a);
-        for i in 0..3 {
-            for j in 0..3 {
-                let s: f64 = (0..3).map(|k| l[i][k] * l[j][k]).sum();
-                assert!((s - a[i][j]).abs() < 1e-12, "{i} {j} {s}");
-            }
-        }
-        assert_eq!(l[2], vec![0.0; 3]);
     }
 }

@@ -13,9 +13,8 @@ use super::CoefficientFile;
 const ASYMMETRY: f64 = 1e-6;
 
 /// Whether the symmetric `m` (rows and columns scaled by the root of their diagonal, so
-/// that kg and kg m^2 compare) is positive semi-definite: an LDL^T factorisation whose
-/// pivots are >= -`tol`, a zero pivot's column being zero too. `Err` names the first index
-/// at which it is not.
+/// that kg and kg m^2 compare) is positive semi-definite to 1e-9: a zero diagonal entry's
+/// row must be zero too. `Err` names the first index at which it is not.
 fn positive_semidefinite(m: &[[f64; 6]; 6]) -> Result<(), usize> {
     let tol = 1e-9;
     let s: Vec<f64> = (0..6)
@@ -35,29 +34,17 @@ fn positive_semidefinite(m: &[[f64; 6]; 6]) -> Result<(), usize> {
             return Err(i);
         }
     }
-    let a: Vec<[f64; 6]> = (0..6)
-        .map(|i| std::array::from_fn(|j| m[i][j] * s[i] * s[j]))
+    // Semi-definite to `tol` exactly when `A + tol I` is positive definite (its smallest
+    // eigenvalue above -tol): Cholesky of the shifted matrix says, and where it stops.
+    let a: Vec<f64> = (0..36)
+        .map(|k| {
+            let (i, j) = (k / 6, k % 6);
+            m[i][j] * s[i] * s[j] + if i == j { tol } else { 0.0 }
+        })
         .collect();
-    let mut l = [[0.0f64; 6]; 6];
-    let mut d = [0.0f64; 6];
-    for k in 0..6 {
-        d[k] = a[k][k] - (0..k).map(|j| l[k][j] * l[k][j] * d[j]).sum::<f64>();
-        if d[k] < -tol {
-            return Err(k);
-        }
-        for i in k + 1..6 {
-            let v = a[i][k] - (0..k).map(|j| l[i][j] * l[k][j] * d[j]).sum::<f64>();
-            if d[k] <= tol {
-                if v.abs() > 1e-6 {
-                    return Err(k);
-                }
-                l[i][k] = 0.0;
-            } else {
-                l[i][k] = v / d[k];
-            }
-        }
-    }
-    Ok(())
+    crate::numerics::Cholesky::new(&a, 6, 0.0)
+        .map(|_| ())
+        .map_err(|e| e.column)
 }
 
 impl CoefficientFile {
@@ -129,8 +116,35 @@ impl CoefficientFile {
         for (i, r) in self.rudder.iter().enumerate() {
             check_rudder(i, r)?;
         }
-        Ok(())
+        check_manoeuvring_shapes(self)
     }
+}
+
+/// Each manoeuvring fit has as many terms, values and standard errors as its covariance has
+/// rows and columns (a draw takes its Cholesky columns).
+fn check_manoeuvring_shapes(file: &CoefficientFile) -> Result<(), Problem> {
+    for (p, plane) in file
+        .manoeuvring
+        .iter()
+        .flat_map(|m| m.planes.iter().enumerate())
+    {
+        for (f, fit) in plane.fits.iter().enumerate() {
+            let n = fit.values.len();
+            let square = fit.covariance.len() == n && fit.covariance.iter().all(|r| r.len() == n);
+            if fit.terms.len() != n || fit.std_error.len() != n || !square {
+                return Err((
+                    format!("$.manoeuvring.planes[{p}].fits[{f}]"),
+                    format!(
+                        "as many terms, values and standard errors and an n x n covariance, found {} terms, {n} values, {} standard errors and a covariance of {} rows",
+                        fit.terms.len(),
+                        fit.std_error.len(),
+                        fit.covariance.len()
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// One direction's rudder model: a usable planform, bounded coefficients and standard

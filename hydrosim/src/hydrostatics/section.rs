@@ -3,6 +3,7 @@
 //! integrals of a span and the bisection of a crossing.
 
 use crate::hull::Piece;
+use crate::numerics::regula_falsi;
 use std::f64::consts::PI;
 use std::sync::OnceLock;
 
@@ -114,57 +115,6 @@ pub(super) fn wet_integrals(piece: Profile, a: f64, b: f64) -> (f64, f64) {
     (acc.v, acc.mx)
 }
 
-/// The crossing of `f` between `(lo, hi)` where it changes sign (`flo = f(lo)`), to the
-/// last bits: regula falsi with the Illinois correction (the stale end's value halved), so
-/// that the bracket always holds the root and shrinks superlinearly on a smooth `f`, with a
-/// bisection step whenever an interpolation step would not halve the bracket twice in a row.
-pub(super) fn bisect(f: impl Fn(f64) -> f64, (mut lo, mut hi): (f64, f64), flo: f64) -> f64 {
-    let (mut fa, mut fb) = (flo, f(hi));
-    if fb == 0.0 {
-        return hi;
-    }
-    let mut side = 0i8;
-    let mut width = hi - lo;
-    for k in 0..200 {
-        let w = hi - lo;
-        if w.abs() <= 4.0 * f64::EPSILON * lo.abs().max(hi.abs()).max(f64::MIN_POSITIVE) {
-            break;
-        }
-        // Interpolate, or bisect every third step when the bracket did not halve.
-        let interpolated = lo - fa * w / (fb - fa);
-        let m = if k % 3 == 2 && w.abs() > 0.5 * width.abs()
-            || !(interpolated > lo.min(hi) && interpolated < lo.max(hi))
-        {
-            0.5 * (lo + hi)
-        } else {
-            interpolated
-        };
-        if k % 3 == 2 {
-            width = w;
-        }
-        let fm = f(m);
-        if fm == 0.0 {
-            return m;
-        }
-        if (fm < 0.0) == (fa < 0.0) {
-            lo = m;
-            fa = fm;
-            if side == -1 {
-                fb *= 0.5;
-            }
-            side = -1;
-        } else {
-            hi = m;
-            fb = fm;
-            if side == 1 {
-                fa *= 0.5;
-            }
-            side = 1;
-        }
-    }
-    0.5 * (lo + hi)
-}
-
 /// Samples per span of the crossing scan.
 pub(super) const SCAN_N: usize = 48;
 
@@ -183,35 +133,9 @@ pub(super) fn scan(
         if fa == 0.0 && inside(xa) {
             out.push(xa);
         } else if fa * fb < 0.0 {
-            out.push(bisect(&f, (xa, xb), fa));
+            out.push(regula_falsi(&f, (xa, xb), fa));
         }
         xa = xb;
         fa = fb;
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::bisect;
-
-    /// A function, its bracket and its root.
-    type Case<'a> = (&'a dyn Fn(f64) -> f64, (f64, f64), f64);
-
-    #[test]
-    fn the_crossing_is_found_to_the_last_bits_inside_its_bracket() {
-        // Smooth, steep at one end, and with a square-root kink: the cube root of 2, a
-        // crossing of x^8 - 1e-8, and sqrt(x - 0.3) - 0.1 (root 0.31).
-        let cases: [Case; 3] = [
-            (&|x: f64| x * x * x - 2.0, (0.0, 2.0), 2f64.cbrt()),
-            (&|x: f64| x.powi(8) - 1e-8, (0.0, 1.0), 1e-1),
-            (&|x: f64| (x - 0.3).max(0.0).sqrt() - 0.1, (0.0, 1.0), 0.31),
-        ];
-        for (f, (a, b), root) in cases {
-            let x = bisect(f, (a, b), f(a));
-            assert!(
-                (x - root).abs() <= 8.0 * f64::EPSILON * root,
-                "{x} against {root}"
-            );
-        }
     }
 }

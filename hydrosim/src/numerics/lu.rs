@@ -1,6 +1,6 @@
-//! Dense linear algebra the panel method needs: LU factorisation with partial pivoting of a
-//! square row-major matrix, and solves with it. (hydrosim depends on no linear-algebra crate,
-//! so that simulators can embed it; see ARCHITECTURE.md.)
+//! LU factorisation with partial pivoting of a square row-major matrix, and solves with it:
+//! the panel method's dense system and the simulator's inertia matrix when it is not
+//! symmetric.
 
 /// The matrix is singular to working precision: a pivot was zero or not finite.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]

@@ -26,7 +26,7 @@ pub(crate) mod kernel;
 pub mod mesh;
 
 use crate::hull::Hull;
-use crate::linalg::{Lu, Singular};
+use crate::numerics::{Lu, Singular};
 use crate::quadrature::gauss_legendre;
 use kernel::ring_integrals;
 use mesh::Panel;

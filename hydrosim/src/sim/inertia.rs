@@ -5,69 +5,40 @@
 //! A cached and a fresh factorisation are the same arithmetic, so a run gives the same bits
 //! with or without the cache.
 
-use crate::dynamics::{self, Mat6};
+use crate::dynamics::Mat6;
+use crate::numerics::{Cholesky, Lu};
 
-/// How `M` is solved: Cholesky's `L` with the reciprocals of its diagonal when `M` is
-/// symmetric positive definite (every physical inertia matrix), else the pivoted elimination
-/// of [`dynamics::solve6`] on `M` itself.
-#[derive(Debug, Clone, Copy)]
+/// How `M` is solved: Cholesky when `M` is symmetric positive definite (every physical
+/// inertia matrix), else LU with partial pivoting on `M` itself.
+#[derive(Debug, Clone)]
 enum Factor {
-    Cholesky { l: Mat6, inv_diag: [f64; 6] },
-    General(Mat6),
+    Cholesky(Cholesky),
+    General(Lu),
+    Singular,
 }
 
 impl Factor {
     fn of(m: &Mat6) -> Factor {
-        if !symmetric(m) {
-            return Factor::General(*m);
-        }
-        let mut l = [[0.0; 6]; 6];
-        let mut inv_diag = [0.0; 6];
-        for j in 0..6 {
-            let mut d = m[j][j];
-            for k in 0..j {
-                d -= l[j][k] * l[j][k];
-            }
-            // Relative to the diagonal: rounding leaves a singular matrix a tiny pivot (and a
-            // NaN is no pivot either).
-            let pivot_ok = d > 1e-14 * m[j][j].abs();
-            if !pivot_ok {
-                return Factor::General(*m);
-            }
-            let ljj = d.sqrt();
-            l[j][j] = ljj;
-            inv_diag[j] = 1.0 / ljj;
-            for i in j + 1..6 {
-                let mut s = m[i][j];
-                for k in 0..j {
-                    s -= l[i][k] * l[j][k];
-                }
-                l[i][j] = s * inv_diag[j];
+        // A pivot relative to its diagonal: rounding leaves a singular matrix a tiny pivot.
+        if symmetric(m) {
+            if let Ok(c) = Cholesky::new(m.as_flattened(), 6, 1e-14) {
+                return Factor::Cholesky(c);
             }
         }
-        Factor::Cholesky { l, inv_diag }
+        match Lu::new(m.as_flattened().to_vec(), 6) {
+            Ok(lu) => Factor::General(lu),
+            Err(_) => Factor::Singular,
+        }
     }
 
     fn solve(&self, b: &[f64; 6]) -> Option<[f64; 6]> {
+        let mut y = *b;
         match self {
-            Factor::General(m) => dynamics::solve6(m, b),
-            Factor::Cholesky { l, inv_diag } => {
-                let mut y = *b;
-                for i in 0..6 {
-                    for k in 0..i {
-                        y[i] -= l[i][k] * y[k];
-                    }
-                    y[i] *= inv_diag[i];
-                }
-                for i in (0..6).rev() {
-                    for k in i + 1..6 {
-                        y[i] -= l[k][i] * y[k];
-                    }
-                    y[i] *= inv_diag[i];
-                }
-                Some(y)
-            }
+            Factor::Cholesky(c) => c.solve(&mut y),
+            Factor::General(lu) => lu.solve(&mut y),
+            Factor::Singular => return None,
         }
+        Some(y)
     }
 }
 
@@ -94,8 +65,9 @@ impl InertiaCache {
             Some((key, f)) if key == m => f.solve(b),
             _ => {
                 let f = Factor::of(m);
+                let x = f.solve(b);
                 self.last = Some((*m, f));
-                f.solve(b)
+                x
             }
         }
     }
@@ -104,6 +76,7 @@ impl InertiaCache {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dynamics;
 
     fn inertia() -> Mat6 {
         // A rigid body with its centre of gravity off CO plus a full symmetric added mass.
@@ -132,7 +105,8 @@ mod tests {
         let x = cache.solve(&m, &b).unwrap();
         let back = dynamics::mat_vec(&m, &x);
         assert!((0..6).all(|i| (back[i] - b[i]).abs() < 1e-12), "{back:?}");
-        let y = dynamics::solve6(&m, &b).unwrap();
+        let mut y = b;
+        Lu::new(m.as_flattened().to_vec(), 6).unwrap().solve(&mut y);
         assert!((0..6).all(|i| (x[i] - y[i]).abs() < 1e-12 * y[i].abs().max(1.0)));
         // From the cache: the same bits as a fresh factorisation.
         let again = cache.solve(&m, &b).unwrap();

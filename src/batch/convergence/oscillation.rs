@@ -115,7 +115,7 @@ fn fit_at(xs: &[f64], ys: &[f64], omega: f64, tau: f64) -> Option<Fit> {
         }
     }
     (a[1][0], a[2][0], a[2][1]) = (a[0][1], a[0][2], a[1][2]);
-    let inv = invert3(a)?;
+    let inv = hydrosim::numerics::invert_symmetric3(a)?;
     let coef: [f64; 3] = std::array::from_fn(|i| (0..3).map(|j| inv[i][j] * r[j]).sum());
     let sse = ys
         .iter()
@@ -126,23 +126,6 @@ fn fit_at(xs: &[f64], ys: &[f64], omega: f64, tau: f64) -> Option<Fit> {
         })
         .sum();
     Some(Fit { coef, sse, inv })
-}
-
-/// The inverse of a symmetric 3 x 3 matrix; `None` when it is singular.
-fn invert3(a: [[f64; 3]; 3]) -> Option<[[f64; 3]; 3]> {
-    let cof = |i: usize, j: usize| {
-        let (r0, r1) = ((i + 1) % 3, (i + 2) % 3);
-        let (c0, c1) = ((j + 1) % 3, (j + 2) % 3);
-        a[r0][c0] * a[r1][c1] - a[r0][c1] * a[r1][c0]
-    };
-    let det: f64 = (0..3).map(|j| a[0][j] * cof(0, j)).sum();
-    let scale = a[0][0].abs() * a[1][1].abs() * a[2][2].abs();
-    if det.is_nan() || det.abs() <= 1e-12 * scale {
-        return None;
-    }
-    Some(std::array::from_fn(|i| {
-        std::array::from_fn(|j| cof(j, i) / det)
-    }))
 }
 
 /// The period suggested by the window's crossings of a band of half a standard deviation
@@ -172,31 +155,6 @@ fn crossing_period(xs: &[f64], ys: &[f64], mean: f64, std: f64) -> Option<f64> {
     }
     let first = first?;
     (count >= 4 && last > first).then(|| 2.0 * (last - first) / (count - 1) as f64)
-}
-
-/// The minimum of `f` over `[lo, hi]` by golden-section search (40 steps).
-fn golden(lo: f64, hi: f64, f: &mut impl FnMut(f64) -> f64) -> f64 {
-    let g = (5f64.sqrt() - 1.0) / 2.0;
-    let (mut a, mut b) = (lo, hi);
-    let mut c = b - g * (b - a);
-    let mut d = a + g * (b - a);
-    let (mut fc, mut fd) = (f(c), f(d));
-    for _ in 0..40 {
-        if fc < fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - g * (b - a);
-            fc = f(c);
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + g * (b - a);
-            fd = f(d);
-        }
-    }
-    0.5 * (a + b)
 }
 
 /// The oscillation in the window `(xs, ys)` (sorted by `xs`), when there is one: at least
@@ -229,7 +187,7 @@ pub fn oscillation_fit(xs: &[f64], ys: &[f64]) -> Option<Oscillation> {
     let w0 = std::f64::consts::TAU / period;
     let sse_at = |w: f64, tau: f64| fit_at(xs, ys, w, tau).map_or(f64::INFINITY, |f| f.sse);
     let mut tau = f64::INFINITY;
-    let mut omega = golden(w0 / 1.3, w0 * 1.3, &mut |w| sse_at(w, tau));
+    let mut omega = hydrosim::numerics::golden_section(w0 / 1.3, w0 * 1.3, &mut |w| sse_at(w, tau));
     let mut best = sse_at(omega, tau);
     for k in 0..16 {
         let t = span / 3.0 * 90f64.powf(k as f64 / 15.0);
@@ -239,12 +197,12 @@ pub fn oscillation_fit(xs: &[f64], ys: &[f64]) -> Option<Oscillation> {
         }
     }
     if tau.is_finite() {
-        let l = golden(tau.ln() - 0.3, tau.ln() + 0.3, &mut |l| {
+        let l = hydrosim::numerics::golden_section(tau.ln() - 0.3, tau.ln() + 0.3, &mut |l| {
             sse_at(omega, l.exp())
         });
         tau = l.exp();
     }
-    omega = golden(omega / 1.1, omega * 1.1, &mut |w| sse_at(w, tau));
+    omega = hydrosim::numerics::golden_section(omega / 1.1, omega * 1.1, &mut |w| sse_at(w, tau));
     let fit = fit_at(xs, ys, omega, tau)?;
     let explained = 1.0 - fit.sse / sse0;
     if explained.is_nan() || explained < 0.5 {

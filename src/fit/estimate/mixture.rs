@@ -151,22 +151,7 @@ fn posterior(choices: &[Choice], kept: &[usize], n: usize, beta: &[f64]) -> Opti
 
 /// `log det` of a symmetric positive-definite matrix by Cholesky; `None` when it is not.
 fn log_det(a: &[Vec<f64>]) -> Option<f64> {
-    let p = a.len();
-    let mut l = vec![vec![0.0; p]; p];
-    let mut logdet = 0.0;
-    for i in 0..p {
-        for j in 0..=i {
-            let s: f64 = a[i][j] - (0..j).map(|k| l[i][k] * l[j][k]).sum::<f64>();
-            if i == j {
-                if s.is_nan() || s <= 0.0 {
-                    return None;
-                }
-                l[i][i] = s.sqrt();
-                logdet += 2.0 * l[i][i].ln();
-            } else {
-                l[i][j] = s / l[j][j];
-            }
-        }
-    }
-    Some(logdet)
+    let flat: Vec<f64> = a.iter().flatten().copied().collect();
+    let c = hydrosim::numerics::Cholesky::new(&flat, a.len(), 0.0).ok()?;
+    Some(c.log_det())
 }

@@ -248,16 +248,8 @@ pub fn draught_for_volume(mesh: &Mesh, volume: f64, trim: f64, keel: Keel) -> Op
     if volume.is_nan() || volume <= 0.0 || v(wet) < volume {
         return None;
     }
-    let (mut lo, mut hi) = (dry, wet);
-    while hi - lo > 1e-9 * h {
-        let mid = 0.5 * (lo + hi);
-        if v(mid) < volume {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    Some(0.5 * (lo + hi))
+    use hydrosim::numerics::{bisect, Until};
+    Some(bisect(dry, wet, Until::Width(1e-9 * h), |z| v(z) < volume))
 }
 
 /// What follows from the particulars with a centre of gravity `kg_m` above the keel in

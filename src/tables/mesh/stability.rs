@@ -31,16 +31,10 @@ pub struct GzPoint {
 /// by bisection over the body's reach (to 1e-10 of it).
 pub fn sink_to(mesh: &Mesh, volume: f64, theta: f64, phi: f64) -> f64 {
     let r = mesh.bounding_radius();
-    let (mut lo, mut hi) = (-r, r);
-    while hi - lo > 1e-10 * r {
-        let z0 = 0.5 * (lo + hi);
-        if clip::submerged(mesh, Pose { z0, theta, phi }).volume < volume {
-            lo = z0;
-        } else {
-            hi = z0;
-        }
-    }
-    0.5 * (lo + hi)
+    use hydrosim::numerics::{bisect, Until};
+    bisect(-r, r, Until::Width(1e-10 * r), |z0| {
+        clip::submerged(mesh, Pose { z0, theta, phi }).volume < volume
+    })
 }
 
 /// World positions of the centres of buoyancy and gravity at a pose: `(B, G)`.
