@@ -4,7 +4,7 @@
 use crate::error::{Error, Result};
 use hydrosim::coefficients::CoefficientFile;
 use hydrosim::frame::FORCE_NAMES;
-use hydrosim::scenario::{DampingChoice, Scenario};
+use hydrosim::scenario::Scenario;
 use hydrosim::sim::{self, Model, Trajectory};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -41,30 +41,16 @@ pub fn read_coefficients(p: &Path) -> Result<CoefficientFile> {
 }
 
 /// Read a scenario file and the coefficient file and buoyancy table it names (relative to
-/// the scenario's folder).
+/// the scenario's folder): hydrosim's loader ([`hydrosim::ScenarioFiles::load_with`]) with
+/// this crate's reading (regular files only, text checked, every input noted) and errors.
 pub fn read_inputs(path: &Path) -> Result<Inputs> {
-    let text = crate::error::read_text(path)?;
-    let dir = path.parent().unwrap_or(Path::new("."));
-    let s =
-        Scenario::from_toml_in(&text, dir).map_err(|e| Error::format(path, e.line, e.message))?;
-    let coefficients = match (&s.damping, &s.coefficients) {
-        (DampingChoice::Cfd, Some(c)) => {
-            let p = dir.join(c);
-            crate::io::note_input(&p);
-            Some(read_coefficients(&p)?)
-        }
-        _ => None,
-    };
-    let table = match &s.buoyancy_table {
-        Some(t) => Some(std::sync::Arc::new(crate::tables::read_table(
-            &dir.join(t),
-        )?)),
-        None => None,
-    };
+    let f = hydrosim::ScenarioFiles::load_with(path, crate::error::read_text, |p, line, msg| {
+        Error::format(p, line, msg)
+    })?;
     Ok(Inputs {
-        scenario: s,
-        coefficients,
-        table,
+        scenario: f.scenario,
+        coefficients: f.coefficients,
+        table: f.table,
     })
 }
 

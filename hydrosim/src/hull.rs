@@ -63,7 +63,7 @@ pub enum Piece {
         fore: bool,
     },
     /// A table of offsets: radii `r` at stations `x` (strictly increasing, at least two),
-    /// interpolated by a monotone cubic ([`crate::pchip`]), so that between stations the
+    /// interpolated by a monotone cubic (PCHIP, Fritsch-Carlson), so that between stations the
     /// radius is a cubic in x and never overshoots the offsets.
     Offsets {
         /// Stations, m (body x, increasing).

@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 /// How a run's own uncertainty was obtained, which decides the factor the batch's scatter
-/// puts on it ([`NoiseModel::uncertainty_scale`]).
+/// puts on it ([`super::NoiseModel::uncertainty_scale`]).
 #[derive(
     Debug, Clone, Copy, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize,
 )]

@@ -17,6 +17,9 @@ pub struct NotPositive {
 pub struct Cholesky {
     n: usize,
     l: Vec<f64>,
+    /// `1 / l_jj` (0 for a zero column): the solves multiply by it, which the simulator's
+    /// derivative, solving once per evaluation, notices.
+    inv_diag: Vec<f64>,
 }
 
 /// The pivot `d_j = a_jj - sum_{k<j} l_jk^2` of column `j`.
@@ -51,7 +54,7 @@ impl Cholesky {
             }
             fill_column(a, &mut l, n, j, d.sqrt());
         }
-        Ok(Cholesky { n, l })
+        Ok(Cholesky::with_reciprocals(n, l))
     }
 
     /// The factor of a symmetric positive semi-definite matrix (a covariance with terms held
@@ -68,7 +71,21 @@ impl Cholesky {
             }
             fill_column(a, &mut l, n, j, d.sqrt());
         }
-        Cholesky { n, l }
+        Cholesky::with_reciprocals(n, l)
+    }
+
+    fn with_reciprocals(n: usize, l: Vec<f64>) -> Self {
+        let inv_diag = (0..n)
+            .map(|j| {
+                let d = l[j * n + j];
+                if d == 0.0 {
+                    0.0
+                } else {
+                    1.0 / d
+                }
+            })
+            .collect();
+        Cholesky { n, l, inv_diag }
     }
 
     /// The order `n`.
@@ -95,21 +112,33 @@ impl Cholesky {
         s
     }
 
-    /// Solve `A x = b` in place (`b` becomes `x`): forward with `L`, back with `L'`.
+    /// Solve `A x = b` in place (`b` becomes `x`): forward with `L`, back with `L'` (a
+    /// positive-definite factor: a zero column of [`Cholesky::semidefinite`] gives 0 there).
     pub fn solve(&self, b: &mut [f64]) {
-        let n = self.n;
+        self.solve_n(b, self.n);
+    }
+
+    /// [`Cholesky::solve`] for an order known when compiling (the simulator's 6 x 6 inertia
+    /// matrix, solved at every derivative): the same arithmetic, its loops unrolled.
+    pub fn solve_fixed<const N: usize>(&self, b: &mut [f64; N]) {
+        assert_eq!(self.n, N, "right-hand side size");
+        self.solve_n(b, N);
+    }
+
+    #[inline(always)]
+    fn solve_n(&self, b: &mut [f64], n: usize) {
         assert_eq!(b.len(), n, "right-hand side size");
-        for i in 0..n {
-            let row = &self.l[i * n..i * n + i];
-            let s: f64 = row.iter().zip(&b[..i]).map(|(l, x)| l * x).sum();
-            b[i] = (b[i] - s) / self.l[i * n + i];
+        let (l, inv) = (&self.l[..n * n], &self.inv_diag[..n]);
+        for (i, row) in l.chunks_exact(n).enumerate() {
+            let s: f64 = row[..i].iter().zip(&b[..i]).map(|(l, x)| l * x).sum();
+            b[i] = (b[i] - s) * inv[i];
         }
         for i in (0..n).rev() {
             let mut s = 0.0;
             for k in i + 1..n {
-                s += self.l[k * n + i] * b[k];
+                s += l[k * n + i] * b[k];
             }
-            b[i] = (b[i] - s) / self.l[i * n + i];
+            b[i] = (b[i] - s) * inv[i];
         }
     }
 }

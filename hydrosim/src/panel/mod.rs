@@ -12,7 +12,7 @@
 //!   symmetry of revolution: `m_A33 = m_A22`, `m_A55 = m_A66`, `m_A35 = -m_A26`.
 //!
 //! The source strengths solve the normal-velocity condition at every panel's midpoint; the
-//! influence of a ring panel uses the closed-form kernels of [`kernel`] (complete elliptic
+//! influence of a ring panel uses the closed-form kernels of `kernel` (complete elliptic
 //! integrals), integrated along the panel by Gauss-Legendre rules refined near the point, and
 //! on the point's own panel by a rule that absorbs the logarithmic singularity, plus the
 //! jump `sigma / 2` of the sheet. The added mass is `m_ij = -rho int_S phi_j n_i dS` (normal

@@ -34,7 +34,7 @@ impl Factor {
     fn solve(&self, b: &[f64; 6]) -> Option<[f64; 6]> {
         let mut y = *b;
         match self {
-            Factor::Cholesky(c) => c.solve(&mut y),
+            Factor::Cholesky(c) => c.solve_fixed(&mut y),
             Factor::General(lu) => lu.solve(&mut y),
             Factor::Singular => return None,
         }
