@@ -13,38 +13,70 @@ use std::path::Path;
 /// Straight approach before each manoeuvre, s (the autopilot holds the heading).
 pub const APPROACH_S: f64 = 30.0;
 
+/// A standard manoeuvre and how long it runs after the approach, s: the one definition the
+/// manoeuvre page, validation's checks and draws and their page text read.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Standard {
+    /// The manoeuvre.
+    pub manoeuvre: Manoeuvre,
+    /// Its run after the approach, s.
+    pub run_s: f64,
+}
+
+/// The turning circles' run after the approach, s (long enough for the steady turn).
+pub const TURN_S: f64 = 400.0;
+/// The report's rudder angles, degrees (negative turns the bow to port in its convention).
+pub const TURN_RUDDERS_DEG: [f64; 4] = [0.0, -5.0, -7.5, -10.0];
+/// The -10 degree turning circle: validation's turn.
+pub const TURN_10: Standard = Standard {
+    manoeuvre: Manoeuvre::TurningCircle { rudder_deg: -10.0 },
+    run_s: TURN_S,
+};
+/// The 10/10 zig-zag (IMO MSC.137(76)).
+pub const ZIGZAG_10_10: Standard = Standard {
+    manoeuvre: Manoeuvre::ZigZag {
+        rudder_deg: 10.0,
+        switch_deg: 10.0,
+    },
+    run_s: 120.0,
+};
+/// The 10/20 zig-zag (the rudder stops at 10 degrees, so no 20/20).
+pub const ZIGZAG_10_20: Standard = Standard {
+    manoeuvre: Manoeuvre::ZigZag {
+        rudder_deg: 10.0,
+        switch_deg: 20.0,
+    },
+    run_s: 160.0,
+};
+/// How long the pull-out turns at -10 degrees before the rudder returns to 0, s.
+pub const PULL_OUT_TURN_S: f64 = 90.0;
+/// The pull-out after [`PULL_OUT_TURN_S`] of the -10 degree turn.
+pub const PULL_OUT_10: Standard = Standard {
+    manoeuvre: Manoeuvre::PullOut {
+        rudder_deg: -10.0,
+        turn_s: PULL_OUT_TURN_S,
+    },
+    run_s: 240.0,
+};
+/// The closed-loop heading changes, degrees, and their run, s.
+pub const HEADING_CHANGES_DEG: [f64; 2] = [90.0, 180.0];
+/// The heading changes' run after the approach, s.
+pub const HEADING_CHANGE_S: f64 = 150.0;
+
 /// The manoeuvres run: turning circles at the report's rudder angles (the report's sign:
 /// negative turns the bow to port), 10/10 and 10/20 zig-zags (the rudder stops at 10
 /// degrees, so no 20/20), a pull-out after the 10 degree turn, and closed-loop heading
 /// changes of 90 and 180 degrees.
 pub fn standard_set() -> Vec<(Manoeuvre, f64)> {
-    let mut v: Vec<(Manoeuvre, f64)> = [0.0, -5.0, -7.5, -10.0]
+    let mut v: Vec<(Manoeuvre, f64)> = TURN_RUDDERS_DEG
         .into_iter()
-        .map(|d| (Manoeuvre::TurningCircle { rudder_deg: d }, 400.0))
+        .map(|d| (Manoeuvre::TurningCircle { rudder_deg: d }, TURN_S))
         .collect();
-    v.push((
-        Manoeuvre::ZigZag {
-            rudder_deg: 10.0,
-            switch_deg: 10.0,
-        },
-        120.0,
-    ));
-    v.push((
-        Manoeuvre::ZigZag {
-            rudder_deg: 10.0,
-            switch_deg: 20.0,
-        },
-        160.0,
-    ));
-    v.push((
-        Manoeuvre::PullOut {
-            rudder_deg: -10.0,
-            turn_s: 90.0,
-        },
-        240.0,
-    ));
-    for c in [90.0, 180.0] {
-        v.push((Manoeuvre::HeadingChange { change_deg: c }, 150.0));
+    for s in [ZIGZAG_10_10, ZIGZAG_10_20, PULL_OUT_10] {
+        v.push((s.manoeuvre, s.run_s));
+    }
+    for c in HEADING_CHANGES_DEG {
+        v.push((Manoeuvre::HeadingChange { change_deg: c }, HEADING_CHANGE_S));
     }
     v
 }
@@ -98,7 +130,7 @@ pub fn run_with(
     );
     let base_model = inputs.model(b, base)?;
     let _ = write!(md, "{}\n\n", lift_source(&base_model));
-    let rudder_sign = base_model.rudder_sign;
+    let rudder_sign = base_model.rudder_sign();
     let from_data = inputs
         .coefficients
         .as_ref()

@@ -64,6 +64,17 @@ impl ValidateArgs {
         if let Some(t) = self.threads {
             mc.threads = t;
         }
+        let runs = crate::validate::results::manoeuvres().len() + 2;
+        eprintln!(
+            "validate: at most {} draws in each of two Monte Carlos, each draw {runs} runs of at most {:.0} steps: at most {:.0} minutes on {} thread(s) at {:.1} microseconds a step (draws usually take a twentieth of their bound)",
+            mc.max_draws,
+            crate::validate::results::DRAW_MAX_STEPS,
+            crate::validate::results::monte_carlo_bound_s(mc.max_draws, runs)
+                / 60.0
+                / mc.threads as f64,
+            mc.threads,
+            1e6 * crate::validate::results::STEP_COST_S
+        );
         let v = crate::validate::validate(&crate::validate::Options {
             coefficients: self.coefficients,
             scenarios: self.scenarios,

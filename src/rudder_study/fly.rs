@@ -206,10 +206,9 @@ impl Bench {
             ..s.analytic.clone()
         };
         let Some(design) = c else {
-            let mut model = Model::with_table(s, Some(file), self.table.clone())
+            let model = Model::with_table(s, Some(file), self.table.clone())
                 .map_err(|e| err(e.to_string()))?;
-            model.lift = draw.hull.lift(&s.lift, &s.robot, &drag);
-            return Ok(model);
+            return Ok(model.with_lift(draw.hull.lift(&s.lift, &s.robot, &drag)));
         };
         let rudder = CandidateRudder::new(
             &self.fits,
@@ -221,14 +220,13 @@ impl Bench {
             &draw.z,
         )
         .map_err(err)?;
-        let mut model = Model::with_candidate_rudder(s, file, self.table.clone(), rudder)
+        let model = Model::with_candidate_rudder(s, file, self.table.clone(), rudder)
             .map_err(|e| err(e.to_string()))?;
         // The draw's body lift; the candidate holds the rudder's lift at drift.
-        model.lift = hydrosim::lift::Lift {
+        Ok(model.with_lift(hydrosim::lift::Lift {
             rudder: None,
             ..draw.hull.lift(&s.lift, &s.robot, &drag)
-        };
-        Ok(model)
+        }))
     }
 
     /// Run `run` of `c` (None: the present rudder's sets) under `draw`.
@@ -277,7 +275,7 @@ impl Bench {
         }
         if let Ok((model, tr)) = self.trajectory(Run::ZigZag, design, draw) {
             // A forward rudder turns the bow the other way: the model knows the side.
-            let z = m::zigzag(&tr, APPROACH_S, ZIGZAG_DEG, model.rudder_sign);
+            let z = m::zigzag(&tr, APPROACH_S, ZIGZAG_DEG, model.rudder_sign());
             f.set(Measure::FirstOvershoot, z.first_overshoot);
             f.set(Measure::SecondOvershoot, z.second_overshoot);
             let run = z

@@ -82,9 +82,9 @@ pub fn bench(scenario: &Path, coefficients: Option<&Path>) -> Result<(Bench, Per
         Some(t) => Some(t),
         None => match hydrosim::sim::Model::with_table(s, Some(file.clone()), None)
             .map_err(|e| Error::invalid(scenario, None, e.to_string()))?
-            .restoring
+            .restoring_model()
         {
-            hydrosim::sim::Restoring::Table(t) => Some(t),
+            hydrosim::sim::Restoring::Table(t) => Some(t.clone()),
             _ => None,
         },
     };

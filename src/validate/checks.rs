@@ -275,15 +275,15 @@ pub fn zigzag(tr: &Trajectory, rudder_sign: f64, first: Option<&Spread>) -> Chec
     }
 }
 
-/// The scenario of `man` from the surface run, with the integrator `integ` at step `dt`.
+/// The scenario of `man` from the surface run `base` (read once into `inputs`, see
+/// [`inputs`]), with the integrator `integ` at step `dt`.
 pub fn manoeuvre(
     base: &Path,
-    file: Option<&hydrosim::coefficients::CoefficientFile>,
+    inputs: &crate::simulate::Inputs,
     man: Manoeuvre,
     (integ, dt): (IntegratorChoice, f64),
     run_s: f64,
 ) -> Result<Trajectory> {
-    let inputs = inputs(base, file)?;
     let mut s = man.scenario(&inputs.scenario, APPROACH_S, run_s);
     s.integrator = integ;
     s.step_s = dt;

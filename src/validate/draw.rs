@@ -107,8 +107,15 @@ impl Coefficient {
             }
             Coefficient::AddedMass => "added mass (panel error)".into(),
             Coefficient::BodyLift => "body lift: Jorgensen to Hoerner".into(),
-            Coefficient::RudderSlope => "rudder lift slope +-20 %".into(),
-            Coefficient::RotationalDamping => "rotational damping +-25 %".into(),
+            Coefficient::RudderSlope => {
+                format!("rudder lift slope +-{:.0} %", 100.0 * RUDDER_SLOPE_RANGE)
+            }
+            Coefficient::RotationalDamping => {
+                format!(
+                    "rotational damping +-{:.0} %",
+                    100.0 * ROTATIONAL_DAMPING_RANGE
+                )
+            }
         }
     }
 }
@@ -249,6 +256,12 @@ pub struct Perturbation {
     pub scale: f64,
 }
 
+/// The rudder's lifting-line slope is drawn as `1 + RUDDER_SLOPE_RANGE xi`, `xi` uniform on
+/// -1..1 (the lifting line's own error at this aspect ratio and the hull's shadow).
+pub const RUDDER_SLOPE_RANGE: f64 = 0.2;
+/// The analytic rotational damping is drawn as `1 + ROTATIONAL_DAMPING_RANGE xi`.
+pub const ROTATIONAL_DAMPING_RANGE: f64 = 0.25;
+
 /// The lower Cholesky factor of the square covariance `a` (positive semi-definite: a term
 /// held at 0 gives a zero column).
 fn factor(a: &[Vec<f64>]) -> Cholesky {
@@ -375,9 +388,9 @@ impl Perturbation {
                     }
                 }
                 Action::BodyLift => hoerner_share = Some(0.5 * (1.0 + x)),
-                Action::RudderSlope => rudder_slope_factor = 1.0 + 0.2 * x,
+                Action::RudderSlope => rudder_slope_factor = 1.0 + RUDDER_SLOPE_RANGE * x,
                 Action::RotationalDamping => {
-                    let f = 1.0 + 0.25 * x;
+                    let f = 1.0 + ROTATIONAL_DAMPING_RANGE * x;
                     for k in 0..3 {
                         file.rotational.linear[k] *= f;
                         file.rotational.quadratic[k] *= f;

@@ -349,7 +349,7 @@ fn body_lifts(bench: &Bench, p: &Perturbation) -> Option<(Lift, Lift)> {
     let lift_at = |share: f64| {
         let mut d = p.apply(&zero);
         d.hoerner_share = Some(share);
-        bench.model(k, &d).ok().map(|m| m.lift)
+        bench.model(k, &d).ok().map(|m| m.lift().clone())
     };
     Some((lift_at(0.0)?, lift_at(1.0)?))
 }

@@ -29,28 +29,22 @@ fn figures(
     dt: f64,
     adapt: bool,
 ) -> Result<Figures> {
+    let inputs = super::checks::inputs(base, file)?;
     let run = |man: Manoeuvre, run_s: f64| -> Result<hydrosim::sim::Trajectory> {
         if !adapt {
-            return manoeuvre(base, file, man, (integ, dt), run_s);
+            return manoeuvre(base, &inputs, man, (integ, dt), run_s);
         }
-        let inputs = super::checks::inputs(base, file)?;
-        let mut s = man.scenario(&inputs.scenario, super::results::APPROACH_S, run_s);
-        s.integrator = IntegratorChoice::Dp45;
-        s.tolerance = DRAW_TOLERANCE;
-        s.max_step_s = DRAW_MAX_STEP_S;
-        s.step_s = DRAW_WATCH_S;
-        s.output_rate_hz = DRAW_OUTPUT_HZ;
+        let s = super::results::adaptive(man.scenario(
+            &inputs.scenario,
+            super::results::APPROACH_S,
+            run_s,
+        ));
         let model = inputs.model(&s, base)?;
         crate::simulate::run(base, &s, &model)
     };
-    let turn = run(Manoeuvre::TurningCircle { rudder_deg: -10.0 }, 400.0)?;
-    let zz = run(
-        Manoeuvre::ZigZag {
-            rudder_deg: 10.0,
-            switch_deg: 10.0,
-        },
-        120.0,
-    )?;
+    use crate::manoeuvres::{TURN_10, ZIGZAG_10_10};
+    let turn = run(TURN_10.manoeuvre, TURN_10.run_s)?;
+    let zz = run(ZIGZAG_10_10.manoeuvre, ZIGZAG_10_10.run_s)?;
     let t = m::turning_circle(&turn, super::results::APPROACH_S);
     let z = m::zigzag(&zz, super::results::APPROACH_S, 10.0, rudder_sign);
     Ok(Figures {

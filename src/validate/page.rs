@@ -122,10 +122,10 @@ fn surface_checks(
         for d in [0.0, -5.0, -7.5, -10.0, 10.0] {
             let tr = checks::manoeuvre(
                 &base,
-                file,
+                &inputs,
                 Manoeuvre::TurningCircle { rudder_deg: d },
                 (integ, dt),
-                400.0,
+                crate::manoeuvres::TURN_S,
             )?;
             if d == -10.0 {
                 figs.push(turn_plot(&tr, out)?);
@@ -141,13 +141,10 @@ fn surface_checks(
         ));
         let zz = checks::manoeuvre(
             &base,
-            file,
-            Manoeuvre::ZigZag {
-                rudder_deg: 10.0,
-                switch_deg: 10.0,
-            },
+            &inputs,
+            crate::manoeuvres::ZIGZAG_10_10.manoeuvre,
             (integ, dt),
-            120.0,
+            crate::manoeuvres::ZIGZAG_10_10.run_s,
         )?;
         out_checks.push(checks::zigzag(
             &zz,
@@ -404,7 +401,7 @@ fn method_section(md: &mut String, v: &Validation, p: &Perturbation) {
     };
     let _ = write!(
         md,
-        "## Method\n\n- Nominal runs: the scenarios' own integrator (fixed-step classic Runge-Kutta 4 at their `step_s`, 0.005 s for the report's cases). Monte Carlo draws: Dormand-Prince 5(4), rtol {:e}, atol {:e}, steps up to {} s, a zig-zag's heading watched at half the time its rate needs to reach the switch angle, down to {} s near it, rows at {} Hz; the convergence checks above compare both with RK4 at half the step.\n- Inputs: {} fitted (each set's series along the two columns of its `[L, Q]` covariance's Cholesky factor, the file's standard errors as they are, inflated where a series is inconsistent; manoeuvring derivatives by their covariance, drawn independently of the sets they were fitted against), {} numerical (the panel added mass `M + xi (M - M_coarse)`, xi uniform on -1..1), {} model form: the body lift between Jorgensen's and Hoerner's models (share of Hoerner's uniform on 0..1), the rudder's lifting-line slope +-20 %, the analytic rotational damping +-25 % (uniform). Diagonal damping terms stay dissipative.\n- Draw k takes the random stream k of the seed, so the results do not depend on the number of threads. The Monte Carlo stops when the 2.5 and 97.5 % points of every result move by less than {:.0} % between the first half of the draws and all of them, from {} draws, doubling up to {}.\n- Results: the -10 deg turning circle (advance and transfer at 90 deg, tactical diameter at 180 deg, steady diameter from the last tenth), the 10/10 zig-zag, the pull-out after 90 s of the -10 deg turn (mean yaw rate over the last tenth), dive sequence 1 (deepest, the time to 90 % of the nominal deepest, the fastest descent) and the level float (end depth).\n",
+        "## Method\n\n- Nominal runs: the scenarios' own integrator (fixed-step classic Runge-Kutta 4 at their `step_s`, 0.005 s for the report's cases). Monte Carlo draws: Dormand-Prince 5(4), rtol {:e}, atol {:e}, steps up to {} s, a zig-zag's heading watched at half the time its rate needs to reach the switch angle, down to {} s near it, rows at {} Hz; the convergence checks above compare both with RK4 at half the step.\n- Inputs: {} fitted (each set's series along the two columns of its `[L, Q]` covariance's Cholesky factor, the file's standard errors as they are, inflated where a series is inconsistent; manoeuvring derivatives by their covariance, drawn independently of the sets they were fitted against), {} numerical (the panel added mass `M + xi (M - M_coarse)`, xi uniform on -1..1), {} model form: the body lift between Jorgensen's and Hoerner's models (share of Hoerner's uniform on 0..1), the rudder's lifting-line slope +-{:.0} %, the analytic rotational damping +-{:.0} % (uniform). Diagonal damping terms stay dissipative.\n- Draw k takes the random stream k of the seed, so the results do not depend on the number of threads. The Monte Carlo stops when the 2.5 and 97.5 % points of every result move by less than {:.0} % between the first half of the draws and all of them, from {} draws, doubling up to {}.\n- Results: the -10 deg turning circle (advance and transfer at 90 deg, tactical diameter at 180 deg, steady diameter from the last tenth), the 10/10 zig-zag, the pull-out after {} s of the -10 deg turn (mean yaw rate over the last tenth), dive sequence 1 (deepest, the time to 90 % of the nominal deepest, the fastest descent) and the level float (end depth).\n",
         super::results::DRAW_TOLERANCE[0],
         super::results::DRAW_TOLERANCE[1],
         super::results::DRAW_MAX_STEP_S,
@@ -413,8 +410,11 @@ fn method_section(md: &mut String, v: &Validation, p: &Perturbation) {
         count(Source::Fitted),
         count(Source::Numerical),
         count(Source::ModelForm),
+        100.0 * super::draw::RUDDER_SLOPE_RANGE,
+        100.0 * super::draw::ROTATIONAL_DAMPING_RANGE,
         100.0 * v.all.settings.rel_tol,
         v.all.settings.min_draws,
-        v.all.settings.max_draws
+        v.all.settings.max_draws,
+        crate::manoeuvres::PULL_OUT_TURN_S,
     );
 }

@@ -33,6 +33,17 @@ pub const DRAW_OUTPUT_HZ: f64 = 2.0;
 /// a draw of five runs costs at most about 0.8 s and usually 0.04 s. (A chattering model took
 /// 100 000 before the rudder's mirror was made continuous at 0.)
 pub const DRAW_MAX_STEPS: f64 = 50_000.0;
+/// What one integration step of a draw's run costs here, s (`cargo bench --bench validate`:
+/// 9.9 s for 200 draws of five runs, 3 100 steps a draw on the example): the measured cost
+/// the bound below is stated with.
+pub const STEP_COST_S: f64 = 3.2e-6;
+
+/// The most the Monte Carlos can cost before they start, core-seconds: two of them (the
+/// fitted coefficients alone, every source), each at most `max_draws` draws of `runs` runs,
+/// every run at most [`DRAW_MAX_STEPS`] steps of [`STEP_COST_S`].
+pub fn monte_carlo_bound_s(max_draws: usize, runs: usize) -> f64 {
+    2.0 * max_draws as f64 * runs as f64 * DRAW_MAX_STEPS * STEP_COST_S
+}
 
 /// A result the Monte Carlo reports.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -196,28 +207,11 @@ pub struct Bench {
 
 /// The -10 degree turning circle, the 10/10 zig-zag and the pull-out of the standard set.
 pub fn manoeuvres() -> [(RunKind, Manoeuvre, f64); 3] {
+    use crate::manoeuvres::{PULL_OUT_10, TURN_10, ZIGZAG_10_10};
     [
-        (
-            RunKind::Turn,
-            Manoeuvre::TurningCircle { rudder_deg: -10.0 },
-            400.0,
-        ),
-        (
-            RunKind::ZigZag,
-            Manoeuvre::ZigZag {
-                rudder_deg: 10.0,
-                switch_deg: 10.0,
-            },
-            120.0,
-        ),
-        (
-            RunKind::PullOut,
-            Manoeuvre::PullOut {
-                rudder_deg: -10.0,
-                turn_s: 90.0,
-            },
-            240.0,
-        ),
+        (RunKind::Turn, TURN_10.manoeuvre, TURN_10.run_s),
+        (RunKind::ZigZag, ZIGZAG_10_10.manoeuvre, ZIGZAG_10_10.run_s),
+        (RunKind::PullOut, PULL_OUT_10.manoeuvre, PULL_OUT_10.run_s),
     ]
 }
 
@@ -278,7 +272,7 @@ impl Bench {
             paths,
             table,
             dive_threshold: f64::NAN,
-            pull_out_at: APPROACH_S + 90.0,
+            pull_out_at: APPROACH_S + crate::manoeuvres::PULL_OUT_TURN_S,
             rudder_sign: nominal.rudder_sign().sign,
         };
         let draw = Draw {
@@ -289,8 +283,8 @@ impl Bench {
         // A scenario without a table of its own gets one made from its hull when its model is
         // built: make it once here, for every draw.
         if bench.table.is_none() {
-            if let hydrosim::sim::Restoring::Table(t) = bench.model(0, &draw)?.restoring {
-                bench.table = Some(t);
+            if let hydrosim::sim::Restoring::Table(t) = bench.model(0, &draw)?.restoring_model() {
+                bench.table = Some(t.clone());
             }
         }
         // The dive-time threshold from the nominal file's dive.
@@ -324,14 +318,13 @@ impl Bench {
     /// The model of run `k` under `draw`.
     pub fn model(&self, k: usize, draw: &Draw) -> Result<Model> {
         let s = &self.runs[k].1;
-        let mut model = Model::with_table(s, Some(draw.coefficients.clone()), self.table.clone())
+        let model = Model::with_table(s, Some(draw.coefficients.clone()), self.table.clone())
             .map_err(|e| Error::invalid(&self.paths[k], None, e.to_string()))?;
         let drag = hydrosim::analytic::DragModel {
             density: s.robot.density_kg_m3,
             ..s.analytic.clone()
         };
-        model.lift = draw.lift(&s.lift, &s.robot, &drag);
-        Ok(model)
+        Ok(model.with_lift(draw.lift(&s.lift, &s.robot, &drag)))
     }
 
     /// Run `k` simulated under `draw`.

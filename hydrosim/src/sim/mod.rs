@@ -5,6 +5,7 @@
 //! constant rates between events, and the times at which they reach their ends are known in
 //! advance, so the integration runs from event to event and hits every switch exactly.
 
+mod access;
 mod control;
 mod inertia;
 mod measured;

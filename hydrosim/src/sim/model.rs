@@ -33,21 +33,25 @@ fn lateral_unit(d_b: Vec3) -> Vec3 {
     }
 }
 
-/// Everything the derivative needs besides the state.
+/// Everything the derivative needs besides the state, built from a scenario
+/// ([`Model::new`], [`Model::with_table`]) and read through its accessors: its parts depend
+/// on each other (what the manoeuvring derivatives replace is resolved from the damping and
+/// the added mass), so they are not replaced one by one; [`Model::with_lift`] and
+/// [`Model::with_candidate_rudder`] are the changes a model allows.
 pub struct Model {
     /// Robot parameters.
-    pub robot: Robot,
+    pub(crate) robot: Robot,
     /// Damping. Build a new model rather than replace it: what its manoeuvring derivatives
     /// replace is resolved from it (and `added_mass`) in [`Model::with_table`].
-    pub damping: Damping,
+    pub(crate) damping: Damping,
     /// Body lift and the rudder at its effective angle (with either damping).
-    pub lift: Lift,
+    pub(crate) lift: Lift,
     /// Added mass `M_A`.
-    pub added_mass: Mat6,
+    pub(crate) added_mass: Mat6,
     /// Restoring.
-    pub restoring: Restoring,
+    pub(crate) restoring: Restoring,
     /// The autopilots (engaged by `heading`, `depth` and `pitch` events).
-    pub autopilot: Autopilots,
+    pub(crate) autopilot: Autopilots,
     /// What the coefficient file's measured manoeuvring derivatives replace, resolved from
     /// `damping` and `added_mass` when the model is built.
     measured: measured::Measured,
@@ -55,7 +59,7 @@ pub struct Model {
     /// -1 when the coefficient file's rudder sets turn it to port
     /// ([`CoefficientFile::rudder_sign`]): the zig-zag, the heading autopilot and the rudder
     /// lift take the side from it.
-    pub rudder_sign: f64,
+    pub(crate) rudder_sign: f64,
     /// A candidate rudder flown in place of the file's rudder sets
     /// ([`Model::with_candidate_rudder`]).
     candidate: Option<Box<CandidateRudder>>,

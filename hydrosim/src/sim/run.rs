@@ -343,3 +343,30 @@ pub fn run(s: &Scenario, model: &Model) -> Result<Trajectory, SimError> {
     }
     Ok(Trajectory { rows, steps })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_singular_mass_matrix_is_an_error_not_a_panic() {
+        // Added mass that cancels the rigid-body mass makes M = M_RB + M_A zero: singular at
+        // the first derivative, t = 0.
+        let mut s =
+            Scenario::from_toml("name = \"t\"\nduration_s = 60.0\ndamping = \"analytic\"\n")
+                .unwrap();
+        s.restoring = crate::scenario::RestoringChoice::None;
+        let mut m = Model::new(&s, None).unwrap();
+        let y = initial_state(&s);
+        let mp = s.robot.mass_properties(y.ballast_kg, y.battery_x_m);
+        let m_rb = dynamics::rigid_body_mass(mp.mass, mp.cog, mp.inertia);
+        m.added_mass = std::array::from_fn(|i| std::array::from_fn(|j| -m_rb[i][j]));
+        match run(&s, &m) {
+            Err(SimError::Singular(t)) => assert_eq!(t, 0.0),
+            other => panic!(
+                "expected a singular mass matrix, got {:?}",
+                other.map(|t| t.steps)
+            ),
+        }
+    }
+}

@@ -205,7 +205,7 @@ fn without_thrust_and_restoring_the_kinetic_energy_never_increases() {
         let mut mm = dynamics::rigid_body_mass(mp.mass, mp.cog, mp.inertia);
         for i in 0..6 {
             for j in 0..6 {
-                mm[i][j] += m.added_mass[i][j];
+                mm[i][j] += m.added_mass()[i][j];
             }
         }
         let nu = r.state.velocity;
@@ -286,20 +286,9 @@ fn the_quaternion_keeps_unit_norm_and_both_integrators_agree_on_a_dive() {
 }
 
 #[test]
-fn a_singular_mass_matrix_and_a_blown_up_state_are_errors_not_panics() {
-    // Added mass that cancels the rigid-body mass makes M = M_RB + M_A zero: singular at
-    // the first derivative, t = 0.
-    let mut s = base_scenario();
-    s.restoring = RestoringChoice::None;
-    let mut m = Model::new(&s, None).unwrap();
-    let y = sim::initial_state(&s);
-    let mp = s.robot.mass_properties(y.ballast_kg, y.battery_x_m);
-    let m_rb = dynamics::rigid_body_mass(mp.mass, mp.cog, mp.inertia);
-    m.added_mass = std::array::from_fn(|i| std::array::from_fn(|j| -m_rb[i][j]));
-    match sim::run(&s, &m) {
-        Err(sim::SimError::Singular(t)) => assert_eq!(t, 0.0),
-        other => panic!("expected a singular mass matrix, got {other:?}"),
-    }
+fn a_blown_up_state_is_an_error_not_a_panic() {
+    // (A singular mass matrix cannot be built from a scenario: M_RB is positive definite and
+    // a file's M_A semi-definite. `sim::run`'s unit test sets one inside the crate.)
     // A surge speed whose square overflows: the quadratic drag is infinite, so the state
     // is no longer finite after the first output interval (0.1 s).
     let mut s = base_scenario();
