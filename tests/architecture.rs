@@ -10,8 +10,16 @@ use std::path::{Path, PathBuf};
 /// Crates whose use the table governs besides the crate's own modules: the simulator and the
 /// heavy or layer-defining dependencies (serde, serde_json, toml, thiserror and anyhow are
 /// everywhere's).
-const EXTERNAL: [&str; 8] = [
-    "hydrosim", "polars", "csv", "faer", "clarabel", "clap", "plotters", "sha2",
+const EXTERNAL: [&str; 9] = [
+    "hydrosim",
+    "polars",
+    "polars_io",
+    "csv",
+    "faer",
+    "clarabel",
+    "clap",
+    "plotters",
+    "sha2",
 ];
 
 /// The table's rows: each module (a top-level module of the crate, as the table names it;

@@ -3,6 +3,7 @@
 use super::{Batch, Sample};
 use crate::error::{Error, Result};
 use polars::prelude::*;
+use polars_io::prelude::{CsvReadOptions, CsvWriter, SerReader, SerWriter};
 use std::path::Path;
 
 /// Column names of the samples table, in order (besides the per-component diagnostics).

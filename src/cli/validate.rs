@@ -64,17 +64,7 @@ impl ValidateArgs {
         if let Some(t) = self.threads {
             mc.threads = t;
         }
-        let runs = crate::validate::results::manoeuvres().len() + 2;
-        eprintln!(
-            "validate: at most {} draws in each of two Monte Carlos, each draw {runs} runs of at most {:.0} steps: at most {:.0} minutes on {} thread(s) at {:.1} microseconds a step (draws usually take a twentieth of their bound)",
-            mc.max_draws,
-            crate::validate::results::DRAW_MAX_STEPS,
-            crate::validate::results::monte_carlo_bound_s(mc.max_draws, runs)
-                / 60.0
-                / mc.threads as f64,
-            mc.threads,
-            1e6 * crate::validate::results::STEP_COST_S
-        );
+        eprintln!("{}", cost_bound(&mc));
         let v = crate::validate::validate(&crate::validate::Options {
             coefficients: self.coefficients,
             scenarios: self.scenarios,
@@ -121,4 +111,25 @@ impl ValidateArgs {
             ))
         }
     }
+}
+
+/// The Monte Carlos' bound in time, said before they start: at most `max_draws` draws, each
+/// of the standard manoeuvres and the two straight runs, each run at most
+/// `DRAW_MAX_STEPS` integrator steps at the measured cost of a step.
+fn cost_bound(mc: &crate::validate::montecarlo::Settings) -> String {
+    let runs = crate::validate::results::manoeuvres().len() + 2;
+    let bound_s =
+        crate::validate::results::monte_carlo_bound_s(mc.max_draws, runs) / mc.threads as f64;
+    format!(
+        "validate: two Monte Carlos of at most {} draws, each draw {runs} runs of at most {:.0} steps: at most {} on {} thread(s) at the {:.1} microseconds a step costs here (a draw usually takes a twentieth of its bound)",
+        mc.max_draws,
+        crate::validate::results::DRAW_MAX_STEPS,
+        if bound_s < 120.0 {
+            format!("{bound_s:.0} s")
+        } else {
+            format!("{:.1} minutes", bound_s / 60.0)
+        },
+        mc.threads,
+        1e6 * crate::validate::results::STEP_COST_S
+    )
 }
