@@ -16,7 +16,7 @@
 //! rename) let the tests fail a command at each of these points.
 
 use crate::error::{Error, Result};
-use crate::session::{Session, CLEANED, SESSION};
+use crate::session::CLEANED;
 
 use std::io::Write;
 
@@ -27,14 +27,9 @@ use std::path::{Path, PathBuf};
 /// outputs renamed into place only when `f` succeeds or ends in a failed check (else every
 /// temporary is removed).
 pub fn guarded<T>(defer: bool, f: impl FnOnce() -> Result<T>) -> Result<T> {
-    SESSION.with(|s| {
-        *s.borrow_mut() = Some(Session {
-            defer,
-            ..Session::default()
-        })
-    });
+    crate::session::open(defer);
     let out = f();
-    let session = SESSION.with(|s| s.borrow_mut().take()).unwrap_or_default();
+    let session = crate::session::close();
     let pending = session.pending.into_iter();
     // A failed check (exit code 1) is a complete result: its outputs are the evidence.
     let complete = match &out {
@@ -210,7 +205,7 @@ pub fn check_output(path: &Path) -> Result<()> {
     let Some(c) = canonical_output(path) else {
         return Ok(());
     };
-    let clash = SESSION.with(|s| s.borrow().as_ref().is_some_and(|s| s.inputs.contains(&c)));
+    let clash = crate::session::with(|s| s.inputs.contains(&c)).unwrap_or(false);
     if clash {
         return Err(Error::invalid(
             path,
@@ -235,24 +230,27 @@ pub fn finish_output(tmp: &Path, dest: &Path) -> Result<()> {
             std::io::Error::other("injected write fault (HYDROFIT_FAULT)"),
         ));
     }
-    let deferred: bool = SESSION.with(|s| match s.borrow_mut().as_mut() {
-        Some(s) if s.defer => {
-            // Two outputs of one command at one path (`simulate -o t.png`, whose plot is
-            // t.png too): the command fails and nothing is put in place.
-            let same = |d: &PathBuf| d == dest || same_file(d, dest);
-            if s.pending.iter().any(|(_, d)| same(d)) {
-                let _ = std::fs::remove_file(tmp);
-                return Err(Error::invalid(
+    let deferred: bool = match crate::session::with(|s| {
+        if !s.defer {
+            return Ok(false);
+        }
+        // Two outputs of one command at one path (`simulate -o t.png`, whose plot is
+        // t.png too): the command fails and nothing is put in place.
+        let same = |d: &PathBuf| d == dest || same_file(d, dest);
+        if s.pending.iter().any(|(_, d)| same(d)) {
+            let _ = std::fs::remove_file(tmp);
+            return Err(Error::invalid(
                     dest,
                     None,
                     "two outputs of this command would be this one file (an option's path is another's, or its derived file): choose distinct output paths",
                 ));
-            }
-            s.pending.push((tmp.to_path_buf(), dest.to_path_buf()));
-            Ok(true)
         }
-        _ => Ok(false),
-    })?;
+        s.pending.push((tmp.to_path_buf(), dest.to_path_buf()));
+        Ok(true)
+    }) {
+        Some(r) => r?,
+        None => false,
+    };
     if !deferred {
         std::fs::rename(tmp, dest).map_err(|e| {
             let _ = std::fs::remove_file(tmp);

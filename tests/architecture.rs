@@ -349,6 +349,48 @@ fn every_file_imports_only_what_the_architecture_page_allows() {
     );
 }
 
+/// Why the code `text` of `rel` (under `src/`) runs work outside the command's session, if it
+/// does: the crate's pool is `session::map`, and a thread made by hand runs its work in
+/// `session::within`, so that a reader there notes its input and a writer defers its output.
+fn thread_escape(rel: &Path, text: &str) -> Option<String> {
+    if rel == Path::new("session.rs") {
+        return None;
+    }
+    let code = code_of(text);
+    if code.contains("hydrosim::threads") {
+        return Some(format!(
+            "{}: uses hydrosim::threads (use session::map)",
+            rel.display()
+        ));
+    }
+    let by_hand = ["thread::scope", "thread::spawn", "thread::Builder"];
+    (by_hand.iter().any(|t| code.contains(t)) && !code.contains("session::within"))
+        .then(|| format!("{}: starts threads without session::within", rel.display()))
+}
+
+#[test]
+fn every_thread_of_a_command_runs_within_its_session() {
+    let src = super::root().join("src");
+    let bad: Vec<String> = rust_files(&src)
+        .iter()
+        .filter_map(|f| {
+            let rel = f.strip_prefix(&src).unwrap();
+            thread_escape(rel, &std::fs::read_to_string(f).unwrap())
+        })
+        .collect();
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
+    // The check sees both escapes, and not a comment.
+    let rel = Path::new("fit/mod.rs");
+    let pool = "fn f() { let v = hydrosim::threads::map(&x, 2, |_, y| g(y)); }\n";
+    let scoped = "fn f() { std::thread::scope(|s| { s.spawn(|| g()); }); }\n";
+    let within =
+        "fn f() { std::thread::scope(|s| { s.spawn(|| crate::session::within(h, g)); }); }\n";
+    assert!(thread_escape(rel, pool).is_some());
+    assert!(thread_escape(rel, scoped).is_some());
+    assert!(thread_escape(rel, within).is_none());
+    assert!(thread_escape(rel, "// hydrosim::threads::map\nfn f() {}\n").is_none());
+}
+
 #[test]
 fn the_import_check_catches_a_forbidden_use() {
     // The plots read coefficient files, never a batch: a `use` of one is caught, in either

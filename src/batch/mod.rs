@@ -174,25 +174,30 @@ struct Extraction<'a> {
 /// Every run's sample, in manifest order, over the cores (each run on its own, so the
 /// samples do not depend on the thread count; each thread with its own copy of the folder
 /// index): at most one run per thread in flight, so memory is bounded by the threads, not
-/// the batch. The first failing run in manifest order is the error. The runs' files are
-/// noted as inputs of the command here, on the command's thread.
+/// the batch. The first failing run in manifest order is the error. Each worker runs within
+/// the command's session, so its readers note the runs' files as inputs of the command; the
+/// files a sample names are noted again here (a run served from the cache reads none of them
+/// but its key's hashes).
 fn extract_all(cases: &[Case], how: &Extraction, index: &DirIndex) -> Result<Vec<Sample>> {
     let threads = std::thread::available_parallelism()
         .map_or(1, |n| n.get())
         .clamp(1, cases.len().max(1));
     let bar = crate::progress::Progress::new("ingest", cases.len(), "runs");
+    let session = crate::session::current();
     let mut done: Vec<(usize, Result<(Sample, bool)>)> = std::thread::scope(|scope| {
         let handles: Vec<_> = (0..threads)
             .map(|t| {
-                let (mut index, bar) = (index.clone(), &bar);
+                let (mut index, bar, session) = (index.clone(), &bar, session.as_ref());
                 scope.spawn(move || {
-                    let mine = cases.iter().enumerate().skip(t).step_by(threads);
-                    mine.map(|(k, c)| {
-                        let r = extract_cached(c.clone(), how, &mut index);
-                        bar.tick();
-                        (k, r)
+                    crate::session::within(session, || {
+                        let mine = cases.iter().enumerate().skip(t).step_by(threads);
+                        mine.map(|(k, c)| {
+                            let r = extract_cached(c.clone(), how, &mut index);
+                            bar.tick();
+                            (k, r)
+                        })
+                        .collect::<Vec<_>>()
                     })
-                    .collect::<Vec<_>>()
                 })
             })
             .collect();

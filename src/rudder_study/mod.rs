@@ -134,7 +134,7 @@ pub fn fly_all(
         .flat_map(|c| std::iter::once((c, None)).chain((0..draws).map(move |k| (c, Some(k)))))
         .collect();
     let bar = crate::progress::Progress::new("rudder study", jobs.len(), "flights");
-    let mut flights = hydrosim::threads::map(&jobs, o.threads, |_, &(c, k)| {
+    let mut flights = crate::session::map(&jobs, o.threads, |_, &(c, k)| {
         let f = bench.fly(Some(&list[c]), &draw(p, seed, k, &o.drawn));
         bar.tick();
         f

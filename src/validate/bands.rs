@@ -78,7 +78,7 @@ fn heading(tr: &hydrosim::sim::Trajectory) -> Series {
 fn trajectories(bench: &Bench, p: &Perturbation, mc: &MonteCarlo, n: usize) -> Vec<[Series; 3]> {
     let draws: Vec<usize> = (0..mc.xi.len().min(n)).collect();
     let (dive, turn) = (bench.index(RunKind::Dive), bench.index(RunKind::Turn));
-    hydrosim::threads::map(&draws, mc.settings.threads, |_, &i| {
+    crate::session::map(&draws, mc.settings.threads, |_, &i| {
         let d = p.apply(&mc.xi[i]);
         let run = |k: Option<usize>| k.and_then(|k| bench.simulate(k, &d).ok());
         let depth = run(dive).map_or_else(Vec::new, |tr| {

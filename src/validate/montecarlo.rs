@@ -129,7 +129,7 @@ fn draws(
 ) -> Vec<(Xi, Outcome)> {
     let idx: Vec<usize> = (from..to).collect();
     let bar = crate::progress::Progress::new("monte carlo", to - from, "draws");
-    let out = hydrosim::threads::map(&idx, s.threads, |_, &k| {
+    let out = crate::session::map(&idx, s.threads, |_, &k| {
         let xi = p.sample(&mut Rng::stream(s.seed, k as u64), &s.sources);
         let o = bench.outcome(&p.apply(&xi));
         bar.tick();

@@ -122,7 +122,7 @@ pub type StepScan = Vec<(f64, Option<(f64, f64)>)>;
 pub fn step_scan(path: &Path, file: Option<&CoefficientFile>, steps: &[f64]) -> Result<StepScan> {
     let inputs = super::checks::inputs(path, file)?;
     let items: Vec<f64> = steps.to_vec();
-    let out = hydrosim::threads::map(&items, 2, |_, &dt| {
+    let out = crate::session::map(&items, 2, |_, &dt| {
         let mut s = inputs.scenario.clone();
         s.integrator = IntegratorChoice::Rk4;
         s.step_s = dt;

@@ -132,14 +132,13 @@ pub fn compute(
         })
         .collect();
     let bar = crate::progress::Progress::new("sensitivity", jobs.len(), "runs");
-    let outcomes: Vec<Outcome> =
-        hydrosim::threads::map(&jobs, mc.settings.threads, |_, &(k, h)| {
-            let mut xi = vec![0.0; n];
-            xi[k] = h;
-            let o = bench.outcome(&p.apply(&xi));
-            bar.tick();
-            o
-        });
+    let outcomes: Vec<Outcome> = crate::session::map(&jobs, mc.settings.threads, |_, &(k, h)| {
+        let mut xi = vec![0.0; n];
+        xi[k] = h;
+        let o = bench.outcome(&p.apply(&xi));
+        bar.tick();
+        o
+    });
     bar.finish();
     quantities
         .iter()

@@ -74,7 +74,7 @@ impl MeshTable {
             (0..nt).flat_map(|j| (0..nh).map(move |k| (j, k))).collect();
         let floor = sweep::waterplane_floor(mesh);
         let columns: Vec<Vec<MeshBuoyancy>> =
-            hydrosim::threads::map(&attitudes, threads, |_, &(j, k)| {
+            crate::session::map(&attitudes, threads, |_, &(j, k)| {
                 let att = Attitude::new(theta_deg.at(j).to_radians(), heel_deg.at(k).to_radians());
                 sweep::column_with_floor(mesh, &att, &z0, floor)
             });
