@@ -11,7 +11,6 @@ use std::time::Instant;
 
 fn main() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    hydrofit::progress::set_quiet(true);
     let scenario = root.join("hydrosim/scenarios/surface-rudder0.toml");
     let (bench, p) = rudder_study::bench(&scenario, None).expect("the example's scenario");
     let grid = Grid {

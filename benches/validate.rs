@@ -14,7 +14,6 @@ fn main() {
         .expect("the example's coefficient file");
     let bench = Bench::new(&root.join("hydrosim/scenarios"), &file).expect("the scenarios");
     let p = Perturbation::new(&file, 1.0);
-    hydrofit::progress::set_quiet(true);
     // Where a draw's time goes: each run alone, one thread.
     for kind in [
         RunKind::Float,

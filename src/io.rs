@@ -16,6 +16,7 @@
 //! rename) let the tests fail a command at each of these points.
 
 use crate::error::{Error, Result};
+pub use crate::session::Context;
 use crate::session::CLEANED;
 
 use std::io::Write;
@@ -23,11 +24,12 @@ use std::io::Write;
 pub use crate::session::note_input;
 use std::path::{Path, PathBuf};
 
-/// Run `f` as one command: inputs guarded against being overwritten and, with `defer`, all
-/// outputs renamed into place only when `f` succeeds or ends in a failed check (else every
-/// temporary is removed).
-pub fn guarded<T>(defer: bool, f: impl FnOnce() -> Result<T>) -> Result<T> {
-    crate::session::open(defer);
+/// Run `f` as one command in `context`: inputs guarded against being overwritten and, with
+/// `context.defer`, all outputs renamed into place only when `f` succeeds or ends in a failed
+/// check (else every temporary is removed); its progress bars and cache as `context` says,
+/// on every thread working for it.
+pub fn guarded<T>(context: Context, f: impl FnOnce() -> Result<T>) -> Result<T> {
+    crate::session::open(context);
     let out = f();
     let session = crate::session::close();
     let pending = session.pending.into_iter();
@@ -231,7 +233,7 @@ pub fn finish_output(tmp: &Path, dest: &Path) -> Result<()> {
         ));
     }
     let deferred: bool = match crate::session::with(|s| {
-        if !s.defer {
+        if !s.context.defer {
             return Ok(false);
         }
         // Two outputs of one command at one path (`simulate -o t.png`, whose plot is
@@ -392,6 +394,13 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 mod tests {
     use super::*;
 
+    fn deferring() -> Context {
+        Context {
+            defer: true,
+            ..Context::default()
+        }
+    }
+
     #[test]
     fn stale_temporaries_are_recognised_by_their_process_id() {
         assert_eq!(stale_pid(".fit-report.md.tmp-4242"), Some(4242));
@@ -405,7 +414,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let (a, b) = (dir.path().join("a.txt"), dir.path().join("b.txt"));
         std::fs::write(&b, "old").unwrap();
-        let r: Result<()> = guarded(true, || {
+        let r: Result<()> = guarded(deferring(), || {
             write_atomic(&a, b"new a")?;
             write_atomic(&b, b"new b")?;
             Err(Error::invalid(&a, None, "fails after writing"))
@@ -416,14 +425,14 @@ mod tests {
         let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().flatten().collect();
         assert_eq!(names.len(), 1, "temporaries left: {names:?}");
         // The same command succeeding puts both in place.
-        guarded(true, || {
+        guarded(deferring(), || {
             write_atomic(&a, b"new a")?;
             write_atomic(&b, b"new b")
         })
         .unwrap();
         assert_eq!(std::fs::read_to_string(&b).unwrap(), "new b");
         // An input of the command is refused as an output, before anything is written.
-        let e = guarded(true, || {
+        let e = guarded(deferring(), || {
             note_input(&b);
             write_atomic(&b, b"clobbered")
         })

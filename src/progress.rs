@@ -1,17 +1,10 @@
 //! Progress on stderr for the steps that can take more than a second (ingest, fits, tables,
 //! manoeuvres): an indicatif bar with what is done and left, the rate and the time to go.
-//! Drawn only when stderr is a terminal and `--quiet` was not given; redirected output never
-//! holds one.
+//! Drawn only in a command whose context asks for them (`--quiet` not given: see
+//! [`crate::session::Context`]) and when stderr is a terminal; redirected output and library
+//! callers never get one. The computations report their steps here and never decide.
 
 use std::io::IsTerminal;
-use std::sync::atomic::{AtomicBool, Ordering};
-
-static QUIET: AtomicBool = AtomicBool::new(false);
-
-/// No bars for the rest of the process (`--quiet`).
-pub fn set_quiet(quiet: bool) {
-    QUIET.store(quiet, Ordering::Relaxed);
-}
 
 /// A bar over `len` items of one step; hidden when stderr is not a terminal or quiet.
 #[derive(Debug)]
@@ -20,7 +13,7 @@ pub struct Progress(indicatif::ProgressBar);
 impl Progress {
     /// A bar for `len` items named `items` (`"runs"`, `"series"`) of the step `step`.
     pub fn new(step: &str, len: usize, items: &str) -> Self {
-        let shown = !QUIET.load(Ordering::Relaxed) && std::io::stderr().is_terminal();
+        let shown = crate::session::progress_shown() && std::io::stderr().is_terminal();
         let target = if shown {
             indicatif::ProgressDrawTarget::stderr()
         } else {

@@ -6,12 +6,27 @@
 //! that opens it holds it, and [`map`] (the crate's only way of running work on other
 //! threads) hands it to each worker for as long as the worker runs the command's items. A
 //! reader on a worker thread notes its file and a writer there has its output deferred, as on
-//! the command's own thread; no work escapes the guard by running elsewhere.
+//! the command's own thread; no work escapes the guard by running elsewhere. The session
+//! carries the command's [`Context`] (deferred renames, progress bars, the cache folder),
+//! which the command line sets once: nothing else in the crate holds process-wide state.
 
 use std::cell::RefCell;
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex, MutexGuard};
+
+/// What the command line decides for one command, and so for every thread working for it:
+/// the context a guarded command runs in ([`crate::io::guarded`]). Work outside a guarded
+/// command (a library caller's) runs with none: renames at once, no bars, no cache.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Context {
+    /// Every rename waits for the command's success (all or nothing).
+    pub defer: bool,
+    /// Progress bars are drawn on stderr (when it is a terminal): `--quiet` is `false`.
+    pub progress: bool,
+    /// The cache of extracted runs and fits (`None`: neither read nor written).
+    pub cache_dir: Option<PathBuf>,
+}
 
 /// What a guarded command has read and what it has yet to rename into place.
 #[derive(Debug, Default)]
@@ -20,8 +35,8 @@ pub(crate) struct Session {
     pub(crate) inputs: BTreeSet<PathBuf>,
     /// Temporary files and where they go, in the order written.
     pub(crate) pending: Vec<(PathBuf, PathBuf)>,
-    /// Renames wait for the end of the command.
-    pub(crate) defer: bool,
+    /// What the command line decided for the command.
+    pub(crate) context: Context,
     /// Reads are not noted (a check ahead of the job, whose outputs may replace them).
     pub(crate) checking: bool,
 }
@@ -44,9 +59,9 @@ thread_local! {
 }
 
 /// Open a session on this thread (the start of a guarded command).
-pub(crate) fn open(defer: bool) {
+pub(crate) fn open(context: Context) {
     let h = Handle(Arc::new(Mutex::new(Session {
-        defer,
+        context,
         ..Session::default()
     })));
     SESSION.with(|s| *s.borrow_mut() = Some(h));
@@ -64,6 +79,17 @@ pub(crate) fn with<T>(f: impl FnOnce(&mut Session) -> T) -> Option<T> {
     let h = SESSION.with(|s| s.borrow().clone())?;
     let mut guard = h.lock();
     Some(f(&mut guard))
+}
+
+/// Whether the running command draws progress bars (none outside a guarded command).
+pub fn progress_shown() -> bool {
+    with(|s| s.context.progress).unwrap_or(false)
+}
+
+/// The running command's cache folder (none outside a guarded command, or with
+/// `--no-cache`).
+pub fn cache_dir() -> Option<PathBuf> {
+    with(|s| s.context.cache_dir.clone()).flatten()
 }
 
 /// The session of this thread, to hand to a thread that works for the same command.
@@ -126,6 +152,13 @@ pub fn checking<T>(f: impl FnOnce() -> T) -> T {
 mod tests {
     use super::*;
 
+    fn deferring() -> Context {
+        Context {
+            defer: true,
+            ..Context::default()
+        }
+    }
+
     /// A reader and a writer on worker threads are the command's: the file read is noted and
     /// the output waits for the command's end, where the session on the command's thread
     /// finds both.
@@ -137,7 +170,7 @@ mod tests {
             std::fs::write(f, "x").unwrap();
         }
         let out = dir.path().join("out.txt");
-        let seen = crate::io::guarded(true, || {
+        let seen = crate::io::guarded(deferring(), || {
             map(&files, 4, |_, f| note_input(f));
             map(&[0], 2, |_, _| crate::io::write_atomic(&out, b"written"))
                 .pop()
@@ -154,13 +187,29 @@ mod tests {
         map(&files, 4, |_, _| assert!(current().is_none()));
     }
 
+    /// The command line's context reaches every thread of the command and no further.
+    #[test]
+    fn the_context_is_the_commands_on_every_thread() {
+        let context = Context {
+            defer: false,
+            progress: true,
+            cache_dir: Some(PathBuf::from("/tmp/a-cache")),
+        };
+        let seen = crate::io::guarded(context.clone(), || {
+            Ok(map(&[0, 1, 2, 3], 2, |_, _| (cache_dir(), progress_shown())))
+        })
+        .unwrap();
+        assert!(seen.iter().all(|s| *s == (context.cache_dir.clone(), true)));
+        assert_eq!((cache_dir(), progress_shown()), (None, false));
+    }
+
     /// An input read on a worker thread is refused as an output of the same command.
     #[test]
     fn an_input_read_on_a_worker_is_not_overwritten() {
         let dir = tempfile::tempdir().unwrap();
         let f = dir.path().join("input.txt");
         std::fs::write(&f, "input").unwrap();
-        let e = crate::io::guarded(true, || {
+        let e = crate::io::guarded(deferring(), || {
             map(&[0, 1], 2, |_, _| note_input(&f));
             crate::io::write_atomic(&f, b"clobbered")
         })

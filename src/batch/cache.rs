@@ -30,7 +30,6 @@ use hydrosim::frame::Vec3;
 use serde::{Deserialize, Serialize};
 use std::cell::Cell;
 use std::path::{Path, PathBuf};
-use std::sync::RwLock;
 
 /// The schema of an entry.
 const SCHEMA: &str = "hydrofit.cache";
@@ -39,18 +38,8 @@ const FORMAT: u32 = 1;
 /// The source identity of this build.
 pub const SOURCE_HASH: &str = env!("HYDROFIT_SOURCE_HASH");
 
-/// Where the commands keep the cache (`None`: off). The command line sets it.
-static DIR: RwLock<Option<PathBuf>> = RwLock::new(None);
-
 thread_local! {
     static PARSES: Cell<usize> = const { Cell::new(0) };
-}
-
-/// Use `dir` as the cache of the commands that follow (`None`: no cache).
-pub fn set_dir(dir: Option<PathBuf>) {
-    if let Ok(mut d) = DIR.write() {
-        *d = dir;
-    }
 }
 
 /// Refuse a cache folder path that exists and is not a folder (after following links),
@@ -77,9 +66,10 @@ pub fn check_dir(dir: &Path) -> Result<()> {
     }
 }
 
-/// The cache folder in use, if any.
+/// The cache folder of the running command, if any (its context's: the command line sets
+/// it; none outside a command, where `load_in` and `fit_cached_in` take one explicitly).
 pub fn dir() -> Option<PathBuf> {
-    DIR.read().ok().and_then(|d| d.clone())
+    crate::session::cache_dir()
 }
 
 /// Runs parsed (extracted from their files, not read from the cache) on this thread so far.

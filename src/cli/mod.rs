@@ -156,7 +156,6 @@ pub fn run(cli: Cli) -> ExitCode {
     // Every command but `run` is all or nothing: its outputs are renamed into place only when
     // it succeeds. `run` is a sequence of jobs, each atomic, whose later steps read what the
     // earlier ones wrote. Every command refuses to write over what it reads.
-    crate::progress::set_quiet(cli.quiet);
     if !cli.no_cache {
         // A cache folder that is something else (a file, a FIFO, /dev/null) is refused, not
         // taken as "no cache".
@@ -165,9 +164,12 @@ pub fn run(cli: Cli) -> ExitCode {
             return ExitCode::from(2);
         }
     }
-    crate::batch::cache::set_dir((!cli.no_cache).then(|| cli.cache_dir.clone()));
-    let defer = !matches!(cli.command, Command::Run(_));
-    match crate::io::guarded(defer, || cli.command.run()) {
+    let context = crate::io::Context {
+        defer: !matches!(cli.command, Command::Run(_)),
+        progress: !cli.quiet,
+        cache_dir: (!cli.no_cache).then(|| cli.cache_dir.clone()),
+    };
+    match crate::io::guarded(context, || cli.command.run()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) if matches!(e.kind, crate::ErrorKind::CheckFailed(_)) => {
             eprintln!("check failed: {e}");
