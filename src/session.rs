@@ -196,7 +196,9 @@ mod tests {
             cache_dir: Some(PathBuf::from("/tmp/a-cache")),
         };
         let seen = crate::io::guarded(context.clone(), || {
-            Ok(map(&[0, 1, 2, 3], 2, |_, _| (cache_dir(), progress_shown())))
+            Ok(map(&[0, 1, 2, 3], 2, |_, _| {
+                (cache_dir(), progress_shown())
+            }))
         })
         .unwrap();
         assert!(seen.iter().all(|s| *s == (context.cache_dir.clone(), true)));

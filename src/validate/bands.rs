@@ -113,18 +113,24 @@ fn lines(bands: &[(String, Band)]) -> Vec<plots::BandLines<'_>> {
         .collect()
 }
 
-/// The band plots of the Monte Carlos `mcs` (name, Monte Carlo), written into `out`; their
-/// file names.
-pub fn write(
-    bench: &Bench,
-    p: &Perturbation,
-    mcs: &[(&str, &MonteCarlo)],
-    out: &Path,
-) -> Result<Vec<String>> {
-    let runs: Vec<(String, Vec<[Series; 3]>)> = mcs
-        .iter()
-        .map(|(name, mc)| (name.to_string(), trajectories(bench, p, mc, BAND_DRAWS)))
-        .collect();
+/// The runs the band plots draw, per Monte Carlo (its name, and for each of its first draws
+/// the dive sequence's depth, the turn's heading and the turn's path).
+#[derive(Debug, Clone)]
+pub struct BandRuns(Vec<(String, Vec<[Series; 3]>)>);
+
+/// Fly the first draws of the Monte Carlos `mcs` (name, Monte Carlo) for the band plots;
+/// nothing is written.
+pub fn compute(bench: &Bench, p: &Perturbation, mcs: &[(&str, &MonteCarlo)]) -> BandRuns {
+    BandRuns(
+        mcs.iter()
+            .map(|(name, mc)| (name.to_string(), trajectories(bench, p, mc, BAND_DRAWS)))
+            .collect(),
+    )
+}
+
+/// The band plots of `runs`, written into `out`; their file names.
+pub fn write(runs: &BandRuns, out: &Path) -> Result<Vec<String>> {
+    let runs = &runs.0;
     let band = |k: usize| -> Vec<(String, Band)> {
         runs.iter()
             .map(|(name, r)| {

@@ -10,7 +10,11 @@
 //! - `sensitivity`: linearised shares, screened by the draws' rank correlations;
 //! - `checks` and `numerics`: the checks and their verdicts;
 //! - `next_runs`: the candidate CFD runs ranked by the variance they would remove;
-//! - `outcome`: what a validation found; `page`: the Markdown page.
+//! - `outcome`: what a validation found; `page`: the checks and their figures (computed),
+//!   the figures drawn and the Markdown page.
+//!
+//! [`validate`] loads its inputs once, computes every result without writing, and renders
+//! the plots and the page last.
 
 pub mod bands;
 pub mod checks;
@@ -59,8 +63,8 @@ fn coefficient_file(o: &Options) -> Result<(hydrosim::coefficients::CoefficientF
     Ok((file, base.parent().unwrap_or(Path::new(".")).join(name)))
 }
 
-/// Run the checks, the Monte Carlo and the sensitivities, and write the page and its plots
-/// into `o.output`.
+/// Run the checks, the Monte Carlo and the sensitivities, then write the page and its plots
+/// into `o.output` (nothing is written before every result is computed).
 pub fn validate(o: &Options) -> Result<Validation> {
     let (file, file_path) = coefficient_file(o)?;
     let bench = Bench::new(&o.scenarios, &file)?;
@@ -102,13 +106,15 @@ pub fn validate(o: &Options) -> Result<Validation> {
     ];
     let nominal = bench.outcome(&p.apply(&vec![0.0; p.inputs().len()]));
     let given = o.coefficients.as_ref().map(|_| &file);
-    let (checks, mut plots) = page::checks_and_plots(&o.scenarios, given, &fitted, &o.output)?;
-    plots.extend(bands::write(
+    let (checks, figures) = page::checks(&o.scenarios, given, &fitted)?;
+    let band_runs = bands::compute(
         &bench,
         &p,
         &[("every source", &all), ("fitted coefficients", &fitted)],
-        &o.output,
-    )?);
+    );
+    // Everything is computed: the plots and the page are drawn last.
+    let mut plots = page::render(&figures, &o.output)?;
+    plots.extend(bands::write(&band_runs, &o.output)?);
     let mut v = Validation {
         checks,
         fitted,

@@ -1,5 +1,6 @@
-//! The validation page: the checks run on the nominal scenarios and their plots, then the
-//! Markdown of checks, Monte Carlo and sensitivities.
+//! The validation page: the checks run on the nominal scenarios and the figures they refer
+//! to, computed without writing anything (`checks`); then the figures drawn (`render`) and
+//! the Markdown of checks, Monte Carlo and sensitivities.
 
 use super::checks::{self, Check, Nominal};
 use super::draw::{Perturbation, Source};
@@ -35,7 +36,33 @@ fn phases(n: &Nominal) -> Vec<plots::Phase> {
         .collect()
 }
 
-fn dive_plot(name: &str, n: &Nominal, out: &Path) -> Result<String> {
+/// A figure of the page, as computed: what its plot draws, before anything is written.
+#[derive(Debug, Clone)]
+pub enum Figure {
+    /// A dive sequence: depth of CO (m), vertical speed (m/s), tilt and spin (deg) against
+    /// time (s), over the scenario's phases.
+    Dive {
+        /// The scenario's name (the plot's file stem).
+        name: String,
+        /// Depth, vertical speed, tilt, spin.
+        series: [plots::Series; 4],
+        /// The phases from the scenario's events.
+        phases: Vec<plots::Phase>,
+    },
+    /// The -10 degree turning circle's path (x, y in m, NED) with the points where the
+    /// rudder was put over and the heading had turned 90 and 180 degrees.
+    Turn {
+        /// The path, m.
+        xy: plots::Series,
+        /// Named points of the path, m.
+        marks: Vec<(String, f64, f64)>,
+    },
+    /// The dive sequence's end depth (m) against the RK4 step (s); `None` where the run
+    /// failed.
+    StepScan(Vec<(f64, Option<f64>)>),
+}
+
+fn dive_figure(name: &str, n: &Nominal) -> Figure {
     let rows = &n.trajectory.rows;
     let s = |f: &dyn Fn(&hydrosim::sim::Row) -> f64| -> plots::Series {
         rows.iter().map(|r| (r.t, f(r))).collect()
@@ -44,17 +71,14 @@ fn dive_plot(name: &str, n: &Nominal, out: &Path) -> Result<String> {
     let speed = s(&vertical_speed);
     let tilt = s(&|r| tilt_spin(&r.state.attitude).0.to_degrees());
     let spin = s(&|r| tilt_spin(&r.state.attitude).1.to_degrees());
-    let file = format!("{name}.png");
-    plots::dive_figure(
-        name,
-        [&depth, &speed, &tilt, &spin],
-        &phases(n),
-        &out.join(&file),
-    )?;
-    Ok(file)
+    Figure::Dive {
+        name: name.to_string(),
+        series: [depth, speed, tilt, spin],
+        phases: phases(n),
+    }
 }
 
-fn turn_plot(tr: &hydrosim::sim::Trajectory, out: &Path) -> Result<String> {
+fn turn_figure(tr: &hydrosim::sim::Trajectory) -> Figure {
     let xy: plots::Series = tr
         .rows
         .iter()
@@ -89,14 +113,7 @@ fn turn_plot(tr: &hydrosim::sim::Trajectory, out: &Path) -> Result<String> {
             }
         }
     }
-    let file = "turning-circle-m10.png".to_string();
-    plots::turn_figure(
-        "turning circle at -10 deg (advance and transfer at 90 deg, tactical diameter at 180 deg)",
-        &xy,
-        &marks,
-        &out.join(&file),
-    )?;
-    Ok(file)
+    Figure::Turn { xy, marks }
 }
 
 /// The surface run's checks: turning circles, symmetry, zig-zag and the integrator's
@@ -105,9 +122,8 @@ fn surface_checks(
     base: &Path,
     file: Option<&CoefficientFile>,
     fitted: &MonteCarlo,
-    out: &Path,
     out_checks: &mut Vec<Check>,
-    figs: &mut Vec<String>,
+    figs: &mut Vec<Figure>,
 ) -> Result<()> {
     let base = base.to_path_buf();
     let sp = |q: Quantity| Some(fitted.spread(q)).filter(|s| s.n > 1);
@@ -128,7 +144,7 @@ fn surface_checks(
                 crate::manoeuvres::TURN_S,
             )?;
             if d == -10.0 {
-                figs.push(turn_plot(&tr, out)?);
+                figs.push(turn_figure(&tr));
             }
             runs.push((d, tr));
         }
@@ -159,13 +175,13 @@ fn surface_checks(
 }
 
 /// The checks on the nominal scenarios of `scenarios` (with `file` in place of their
-/// coefficient file when given), and the plots they refer to, written into `out`.
-pub fn checks_and_plots(
+/// coefficient file when given), and the figures they refer to, computed: nothing is
+/// written ([`render`] draws the figures).
+pub fn checks(
     scenarios: &Path,
     file: Option<&CoefficientFile>,
     fitted: &MonteCarlo,
-    out: &Path,
-) -> Result<(Vec<Check>, Vec<String>)> {
+) -> Result<(Vec<Check>, Vec<Figure>)> {
     let mut out_checks = Vec::new();
     let mut figs = Vec::new();
     let sp = |q: Quantity| Some(fitted.spread(q)).filter(|s| s.n > 1);
@@ -187,7 +203,7 @@ pub fn checks_and_plots(
         if p.exists() {
             let n = checks::nominal(&p, file, |_| {})?;
             out_checks.push(checks::dive(name, &n, sp(Quantity::DiveDepth).as_ref()));
-            figs.push(dive_plot(name, &n, out)?);
+            figs.push(dive_figure(name, &n));
             if dive1.is_none() {
                 dive1 = Some(n);
             }
@@ -206,7 +222,6 @@ pub fn checks_and_plots(
         &scenarios.join("surface-rudder0.toml"),
         file,
         fitted,
-        out,
         &mut out_checks,
         &mut figs,
     )?;
@@ -215,16 +230,51 @@ pub fn checks_and_plots(
         let scan = numerics::step_scan(&dive_path, file, &SCAN_STEPS)?;
         let step = checks::inputs(&dive_path, file)?.scenario.step_s;
         out_checks.push(numerics::stability(&scan, step));
-        let pts: Vec<(f64, Option<f64>)> = scan.iter().map(|(d, e)| (*d, e.map(|e| e.0))).collect();
-        let f = "rk4-step-scan.png".to_string();
-        plots::step_figure(
-            "dive sequence 1: end depth against the RK4 step (crosses: the run failed)",
-            &pts,
-            &out.join(&f),
-        )?;
-        figs.push(f);
+        figs.push(Figure::StepScan(
+            scan.iter().map(|(d, e)| (*d, e.map(|e| e.0))).collect(),
+        ));
     }
     Ok((out_checks, figs))
+}
+
+/// Draw `figures` into `out`: their file names, in order.
+pub fn render(figures: &[Figure], out: &Path) -> Result<Vec<String>> {
+    figures
+        .iter()
+        .map(|f| {
+            let file = match f {
+                Figure::Dive {
+                    name,
+                    series: [depth, speed, tilt, spin],
+                    phases,
+                } => {
+                    let file = format!("{name}.png");
+                    plots::dive_figure(name, [depth, speed, tilt, spin], phases, &out.join(&file))?;
+                    file
+                }
+                Figure::Turn { xy, marks } => {
+                    let file = "turning-circle-m10.png".to_string();
+                    plots::turn_figure(
+                        "turning circle at -10 deg (advance and transfer at 90 deg, tactical diameter at 180 deg)",
+                        xy,
+                        marks,
+                        &out.join(&file),
+                    )?;
+                    file
+                }
+                Figure::StepScan(pts) => {
+                    let file = "rk4-step-scan.png".to_string();
+                    plots::step_figure(
+                        "dive sequence 1: end depth against the RK4 step (crosses: the run failed)",
+                        pts,
+                        &out.join(&file),
+                    )?;
+                    file
+                }
+            };
+            Ok(file)
+        })
+        .collect()
 }
 
 fn fmt(v: f64) -> String {
