@@ -39,6 +39,20 @@ fn main() {
             1e3 * t.elapsed().as_secs_f64() / 20.0
         );
     }
+    // What a draw's inputs cost: the coefficient file cloned whole (its points included)
+    // and perturbed, against the draw's flights.
+    let mut rng = hydrofit::random::Rng::stream(1, 0);
+    let xis: Vec<_> = (0..200).map(|_| p.sample(&mut rng, &Source::ALL)).collect();
+    let t = Instant::now();
+    let mut points = 0;
+    for xi in &xis {
+        points += std::hint::black_box(p.apply(xi)).coefficients.sets.len();
+    }
+    println!(
+        "a draw's inputs (Perturbation::apply, the file cloned whole): {:.1} microseconds ({} sets a draw)",
+        1e6 * t.elapsed().as_secs_f64() / xis.len() as f64,
+        points / xis.len()
+    );
     // 200 draws, as many as `hydrofit validate` takes at least: over fewer, the slowest
     // draws (twice the median) leave one thread idle at the end.
     for threads in [1, 2] {
