@@ -61,43 +61,6 @@ impl Plane {
             Plane::Vertical => [ForceComponent::Z, ForceComponent::M],
         }
     }
-
-    /// The terms always fitted for component `c` in this plane (before checking that the runs
-    /// identify them).
-    pub fn base_terms(self, c: ForceComponent) -> &'static [Regressor] {
-        use Regressor as R;
-        match (self, c) {
-            (Plane::Horizontal, ForceComponent::X) => &[R::VV, R::RR],
-            (Plane::Horizontal, _) => &[R::UV, R::UR],
-            (Plane::Vertical, ForceComponent::X) => &[R::WW, R::QQ],
-            (Plane::Vertical, _) => &[R::UW, R::UQ],
-        }
-    }
-
-    /// The terms of a total-force fit of component `c` (captive-model runs without
-    /// single-axis sets), the offset first when `offset` is set (not for X: at one speed it
-    /// cannot be told from the resistance).
-    pub fn total_terms(self, c: ForceComponent, offset: bool) -> Vec<Regressor> {
-        use Regressor as R;
-        let mut terms = match (self, c) {
-            (Plane::Horizontal, ForceComponent::X) => return vec![R::UAbsU, R::VV, R::RR],
-            (Plane::Vertical, ForceComponent::X) => return vec![R::UAbsU, R::WW, R::QQ],
-            _ if offset => vec![R::Offset],
-            _ => Vec::new(),
-        };
-        terms.extend_from_slice(self.base_terms(c));
-        terms
-    }
-
-    /// The terms tested for component `c`, fitted as `[fit] manoeuvring_quadratic` says.
-    pub fn optional_terms(self, c: ForceComponent) -> &'static [Regressor] {
-        use Regressor as R;
-        match (self, c) {
-            (_, ForceComponent::X) => &[],
-            (Plane::Horizontal, _) => &[R::VAbsV, R::RAbsR],
-            (Plane::Vertical, _) => &[R::WAbsW, R::QAbsQ],
-        }
-    }
 }
 
 /// A set of planes: where something holds (the measured derivatives, the analytic lift).

@@ -31,6 +31,7 @@ mod prediction;
 pub mod prime;
 pub mod report;
 mod series;
+pub mod terms;
 
 use crate::batch::Batch;
 use crate::fit::estimate::inference::{nested_p, verdict};
@@ -72,8 +73,8 @@ fn fit_component(
     };
     let present = |t: &Regressor| points.iter().any(|p| t.value(p.record.nu) != 0.0);
     let terms = match form {
-        ModelForm::Increment => plane.base_terms(c).to_vec(),
-        ModelForm::Total => plane.total_terms(c, ctx.cfg.captive_offset),
+        ModelForm::Increment => terms::base_terms(plane, c).to_vec(),
+        ModelForm::Total => terms::total_terms(plane, c, ctx.cfg.captive_offset),
     };
     let base: Vec<Regressor> = terms.into_iter().filter(present).collect();
     if base.is_empty() || points.len() < base.len() + 1 {
@@ -180,8 +181,7 @@ fn optional_terms(
     let mut terms = base;
     let mut current = series.solve(ctx, active, &terms)?;
     let mut tested = Vec::new();
-    for &t in plane
-        .optional_terms(series.component)
+    for &t in terms::optional_terms(plane, series.component)
         .iter()
         .filter(|t| present(t))
     {
@@ -314,7 +314,7 @@ pub fn fit_manoeuvring(
             pl.components()
                 .iter()
                 .filter(measured)
-                .map(|c| pl.optional_terms(*c).len())
+                .map(|c| terms::optional_terms(*pl, *c).len())
         })
         .sum::<usize>()
         .max(1);
