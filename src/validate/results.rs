@@ -88,6 +88,12 @@ impl Quantity {
         Quantity::ResidualYawRate,
     ];
 
+    /// The quantity's place in [`Quantity::ALL`].
+    fn index(self) -> usize {
+        // The variants are declared in the order of `ALL` (a test checks it).
+        self as usize
+    }
+
     /// The name on the command line (`--target`) and in tables.
     pub fn name(self) -> &'static str {
         match self {
@@ -172,8 +178,8 @@ impl RunKind {
 /// criterion says the robot is directionally unstable.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Outcome {
-    /// One per [`Quantity::ALL`].
-    pub values: Vec<Option<f64>>,
+    /// One per [`Quantity::ALL`], in its order: read and set by quantity ([`Outcome::get`]).
+    values: [Option<f64>; Quantity::ALL.len()],
     /// The straight-line criterion at the approach speed is negative (None: not run).
     pub unstable: Option<bool>,
     /// Runs of this draw stopped by their step budget ([`DRAW_MAX_STEPS`]; their results
@@ -184,7 +190,21 @@ pub struct Outcome {
 impl Outcome {
     /// The value of `q`.
     pub fn get(&self, q: Quantity) -> Option<f64> {
-        self.values[q as usize]
+        self.values[q.index()]
+    }
+
+    /// Every result undefined (no run measured yet).
+    pub fn undefined() -> Outcome {
+        Outcome {
+            values: [None; Quantity::ALL.len()],
+            unstable: None,
+            over_budget: 0,
+        }
+    }
+
+    /// Set the value of `q`.
+    pub fn set(&mut self, q: Quantity, value: Option<f64>) {
+        self.values[q.index()] = value;
     }
 }
 
@@ -336,8 +356,7 @@ impl Bench {
     /// Every run of the bench under `draw`, measured. A run that fails leaves its quantities
     /// undefined rather than stopping the Monte Carlo.
     pub fn outcome(&self, draw: &Draw) -> Outcome {
-        let mut values = vec![None; Quantity::ALL.len()];
-        let (mut unstable, mut over_budget) = (None, 0);
+        let mut out = Outcome::undefined();
         for (k, (kind, _)) in self.runs.iter().enumerate() {
             let Ok(model) = self.model(k, draw) else {
                 continue;
@@ -346,7 +365,7 @@ impl Bench {
                 Ok(tr) => tr,
                 Err(e) => {
                     use hydrosim::integrate::StepFailure;
-                    over_budget += u8::from(matches!(
+                    out.over_budget += u8::from(matches!(
                         e,
                         hydrosim::sim::SimError::Step(StepFailure::Budget { .. })
                     ));
@@ -354,17 +373,13 @@ impl Bench {
                 }
             };
             for (q, v) in self.measure(*kind, &tr) {
-                values[q as usize] = v;
+                out.set(q, v);
             }
             if *kind == RunKind::Turn {
-                unstable = straight_running_unstable(&model, &tr);
+                out.unstable = straight_running_unstable(&model, &tr);
             }
         }
-        Outcome {
-            values,
-            unstable,
-            over_budget,
-        }
+        out
     }
 
     /// The quantities of run `kind` read off its trajectory.
@@ -453,6 +468,20 @@ pub fn tilt_spin(attitude: &[f64; 4]) -> (f64, f64) {
 mod tests {
     use super::*;
     use hydrosim::dynamics::quaternion_from_euler;
+
+    /// A quantity's place in an outcome is its place in `ALL`: each set value reads back
+    /// under its own quantity and no other.
+    #[test]
+    fn an_outcome_keeps_each_quantity_in_its_own_place() {
+        let mut o = Outcome::undefined();
+        for (k, &q) in Quantity::ALL.iter().enumerate() {
+            assert_eq!(q.index(), k, "{q:?}");
+            o.set(q, Some(k as f64));
+        }
+        for (k, &q) in Quantity::ALL.iter().enumerate() {
+            assert_eq!(o.get(q), Some(k as f64));
+        }
+    }
 
     #[test]
     fn tilt_is_the_pitch_and_spin_the_roll_of_a_level_heading_and_both_stay_smooth_at_the_vertical()
