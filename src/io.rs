@@ -394,13 +394,6 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 mod tests {
     use super::*;
 
-    fn deferring() -> Context {
-        Context {
-            defer: true,
-            ..Context::default()
-        }
-    }
-
     #[test]
     fn stale_temporaries_are_recognised_by_their_process_id() {
         assert_eq!(stale_pid(".fit-report.md.tmp-4242"), Some(4242));
@@ -414,7 +407,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let (a, b) = (dir.path().join("a.txt"), dir.path().join("b.txt"));
         std::fs::write(&b, "old").unwrap();
-        let r: Result<()> = guarded(deferring(), || {
+        let r: Result<()> = guarded(Context::deferring(), || {
             write_atomic(&a, b"new a")?;
             write_atomic(&b, b"new b")?;
             Err(Error::invalid(&a, None, "fails after writing"))
@@ -425,14 +418,14 @@ mod tests {
         let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().flatten().collect();
         assert_eq!(names.len(), 1, "temporaries left: {names:?}");
         // The same command succeeding puts both in place.
-        guarded(deferring(), || {
+        guarded(Context::deferring(), || {
             write_atomic(&a, b"new a")?;
             write_atomic(&b, b"new b")
         })
         .unwrap();
         assert_eq!(std::fs::read_to_string(&b).unwrap(), "new b");
         // An input of the command is refused as an output, before anything is written.
-        let e = guarded(deferring(), || {
+        let e = guarded(Context::deferring(), || {
             note_input(&b);
             write_atomic(&b, b"clobbered")
         })

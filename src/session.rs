@@ -28,6 +28,17 @@ pub struct Context {
     pub cache_dir: Option<PathBuf>,
 }
 
+impl Context {
+    /// All or nothing (every rename waits for success), no bars, no cache: a library
+    /// caller's guarded work.
+    pub fn deferring() -> Context {
+        Context {
+            defer: true,
+            ..Context::default()
+        }
+    }
+}
+
 /// What a guarded command has read and what it has yet to rename into place.
 #[derive(Debug, Default)]
 pub(crate) struct Session {
@@ -152,13 +163,6 @@ pub fn checking<T>(f: impl FnOnce() -> T) -> T {
 mod tests {
     use super::*;
 
-    fn deferring() -> Context {
-        Context {
-            defer: true,
-            ..Context::default()
-        }
-    }
-
     /// A reader and a writer on worker threads are the command's: the file read is noted and
     /// the output waits for the command's end, where the session on the command's thread
     /// finds both.
@@ -170,7 +174,7 @@ mod tests {
             std::fs::write(f, "x").unwrap();
         }
         let out = dir.path().join("out.txt");
-        let seen = crate::io::guarded(deferring(), || {
+        let seen = crate::io::guarded(Context::deferring(), || {
             map(&files, 4, |_, f| note_input(f));
             map(&[0], 2, |_, _| crate::io::write_atomic(&out, b"written"))
                 .pop()
@@ -211,7 +215,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let f = dir.path().join("input.txt");
         std::fs::write(&f, "input").unwrap();
-        let e = crate::io::guarded(deferring(), || {
+        let e = crate::io::guarded(Context::deferring(), || {
             map(&[0, 1], 2, |_, _| note_input(&f));
             crate::io::write_atomic(&f, b"clobbered")
         })

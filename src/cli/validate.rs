@@ -18,8 +18,8 @@ pub struct ValidateArgs {
     /// Seed of the Monte Carlo.
     #[arg(long, default_value_t = 2026)]
     pub seed: u64,
-    /// Draws before the first convergence check (2 to 5,000; each draw flies every standard
-    /// manoeuvre, 0.4 to 0.9 s on 2 cores).
+    /// Draws before the first convergence check (2 to 5,000; each draw flies the five
+    /// validation runs, about 0.04 s of one core, at most 0.8 s under the step budget).
     #[arg(long, default_value_t = 200, value_parser = super::values::draws)]
     pub draws: usize,
     /// The most draws (at least `--draws`, at most 5,000).

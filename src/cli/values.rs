@@ -70,19 +70,15 @@ fn whole_in(s: &str, lo: usize, hi: usize, what: &str) -> Result<usize, String> 
     }
 }
 
-/// The most Monte Carlo draws `validate` takes: each draw flies every standard manoeuvre
-/// once, 0.4 to 0.9 s on 2 cores (40 draws took 35 s beside another job), so the cap is
-/// about an hour.
+/// The most Monte Carlo draws a command takes: a draw of `validate` flies its five runs in
+/// about 0.04 s of one core and at most 0.8 s under the step budget
+/// (`validate::results::DRAW_MAX_STEPS`), so even at the budget two Monte Carlos of the cap
+/// take about an hour on 2 cores.
 pub const MAX_DRAWS: usize = 5_000;
 
 /// A Monte Carlo draw count: 2 (a spread needs two) to [`MAX_DRAWS`].
 pub fn draws(s: &str) -> Result<usize, String> {
-    whole_in(
-        s,
-        2,
-        MAX_DRAWS,
-        "draws (each flies every standard manoeuvre, 0.4 to 0.9 s on 2 cores)",
-    )
+    whole_in(s, 2, MAX_DRAWS, "Monte Carlo draws")
 }
 
 /// A speed at which a drag law is matched, m/s: 0.01 to 50 (below, a quadratic term matched
