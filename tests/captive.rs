@@ -191,22 +191,6 @@ fn roddy_angle_of_attack_series_config1_gives_the_least_squares_derivatives() {
     );
 }
 
-/// A small seeded generator of standard normal numbers (xorshift64* and Box-Muller).
-struct Normal(u64);
-
-impl Normal {
-    fn uniform(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        ((self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-    }
-    fn sample(&mut self) -> f64 {
-        let (a, b) = (self.uniform(), self.uniform());
-        (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
-    }
-}
-
 /// Write a rotating-arm-only batch (yaw rates +-0.05 to +-0.3 rad/s at 0.6 and 1.2 m/s, no
 /// single-axis runs) in body axes about CO, from the total-force model
 /// `Y = Y0 + Y_ur u r`, `N = N0 + N_ur u r`, `K = K0 + K_ur u r`,
@@ -214,7 +198,7 @@ impl Normal {
 /// (2 mN m); Z and M are 0 plus noise.
 fn rotating_arm_batch(dir: &std::path::Path, truth: &[f64; 8], seed: u64) {
     let [y0, y_ur, n0, n_ur, k0, k_ur, x_uu, x_rr] = *truth;
-    let mut rng = Normal(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1);
+    let mut rng = hydrofit::random::Rng::stream(seed, 0);
     std::fs::create_dir_all(dir.join("runs")).unwrap();
     let mut manifest = String::from("file,rudder_deg,axis,direction,speed_mps,yaw_rate_rad_s\n");
     for (k, u) in [0.6, 1.2].into_iter().enumerate() {
@@ -237,7 +221,7 @@ fn rotating_arm_batch(dir: &std::path::Path, truth: &[f64; 8], seed: u64) {
                 .enumerate()
                 .map(|(c, v)| {
                     let floor = if c < 3 { 0.004 } else { 0.002 };
-                    v + (0.005 * v.abs() + floor) * rng.sample()
+                    v + (0.005 * v.abs() + floor) * rng.normal()
                 })
                 .collect();
             let name = format!("runs/arm_{k}_{j}-rfile.out");

@@ -278,22 +278,6 @@ mod tests {
     use crate::fit::series::{fit_series_weighted, Term};
     use crate::fit_config::FitConfig;
 
-    /// A small deterministic normal generator (xorshift64* and Box-Muller), independent of
-    /// the synthetic batch's.
-    struct Normal(u64);
-    impl Normal {
-        fn uniform(&mut self) -> f64 {
-            self.0 ^= self.0 >> 12;
-            self.0 ^= self.0 << 25;
-            self.0 ^= self.0 >> 27;
-            ((self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-        }
-        fn next(&mut self) -> f64 {
-            let (a, b) = (self.uniform(), self.uniform());
-            (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
-        }
-    }
-
     /// Residuals of fits of series drawn with `sigma = floor + relative |tau|`: the estimate
     /// recovers the three parameters, weighted fits or not.
     #[test]
@@ -308,7 +292,7 @@ mod tests {
             uncertainty_scale: Vec::new(),
         };
         let nu = [0.3, 0.6, 0.9, 1.2, 1.5];
-        let mut g = Normal(0x9E37_79B9_7F4A_7C15);
+        let mut g = crate::random::Rng::stream(0x9E37_79B9_7F4A_7C15, 0);
         // The series, and one pass of fits of them all with a noise model (or none).
         let mut series = Vec::new();
         for s in 0..3000 {
@@ -323,7 +307,7 @@ mod tests {
                 .iter()
                 .map(|&v| {
                     let t = l * v + q * v * v;
-                    t + truth.sigma(i, t) * g.next()
+                    t + truth.sigma(i, t) * g.normal()
                 })
                 .collect();
             series.push((i, y));
@@ -391,10 +375,10 @@ mod tests {
     /// spread), the measured runs' factor stays 1, and too few prints leave the bound as it is.
     #[test]
     fn the_factor_on_single_prints_bounds_is_the_scatter_they_show() {
-        let mut g = Normal(11);
-        let row = |g: &mut Normal, basis, u: f64, real: f64| Residual {
+        let mut g = crate::random::Rng::stream(11, 0);
+        let row = |g: &mut crate::random::Rng, basis, u: f64, real: f64| Residual {
             fitted: 2.0,
-            resid: (2e-3f64.hypot(real)) * g.next() * 0.6f64.sqrt(),
+            resid: (2e-3f64.hypot(real)) * g.normal() * 0.6f64.sqrt(),
             leverage: 0.4,
             run_variance: u * u,
             basis,
@@ -468,12 +452,12 @@ mod tests {
     fn with_known_noise_the_outlier_and_not_its_neighbour_is_dropped() {
         let nu = [0.3, 0.6, 0.9, 1.2, 1.5];
         let sigma = |t: f64| 5e-4 + 5e-4 * t.abs();
-        let mut g = Normal(42);
+        let mut g = crate::random::Rng::stream(42, 0);
         let mut y: Vec<f64> = nu
             .iter()
             .map(|&v| {
                 let t = -4.0 * v - 76.0 * v * v;
-                t + sigma(t) * g.next()
+                t + sigma(t) * g.normal()
             })
             .collect();
         y[1] *= 0.8;
@@ -506,7 +490,7 @@ mod tests {
     /// One gross outlier among the residuals moves the estimate by a few per cent at most.
     #[test]
     fn a_gross_residual_does_not_inflate_the_noise_model() {
-        let mut g = Normal(7);
+        let mut g = crate::random::Rng::stream(7, 0);
         let mut res: Vec<(ForceComponent, Residual)> = (0..8000)
             .map(|k| {
                 let fitted = ((k / 2) % 50) as f64 * 0.1;
@@ -519,7 +503,7 @@ mod tests {
                     },
                     Residual {
                         fitted,
-                        resid: sigma * g.next() * 0.6f64.sqrt(),
+                        resid: sigma * g.normal() * 0.6f64.sqrt(),
                         leverage: 0.4,
                         run_variance: 0.0,
                         basis: UncertaintyBasis::History,
