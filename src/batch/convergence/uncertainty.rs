@@ -239,21 +239,10 @@ pub fn standard_error_of_mean(y: &[f64], std: f64) -> f64 {
     std / effective_samples(y).sqrt()
 }
 
-/// A deterministic normal generator for the tests (xorshift64* and Box-Muller); `seed` must
-/// not be 0.
+/// `n` standard normals of the crate's generator (`random::Rng`, stream 0 of `seed`), for
+/// the tests.
 #[cfg(test)]
 pub(super) fn normals(seed: u64, n: usize) -> Vec<f64> {
-    let mut s = seed;
-    let mut u = || {
-        s ^= s >> 12;
-        s ^= s << 25;
-        s ^= s >> 27;
-        ((s.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-    };
-    (0..n)
-        .map(|_| {
-            let (a, b) = (u(), u());
-            (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
-        })
-        .collect()
+    let mut g = crate::random::Rng::stream(seed, 0);
+    (0..n).map(|_| g.normal()).collect()
 }
