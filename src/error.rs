@@ -134,9 +134,12 @@ pub fn parse_f64(field: &str, path: &Path, line: usize) -> Result<f64> {
 
 /// Open an input file for reading: a regular file only, never waiting on a FIFO (a folder,
 /// a FIFO, a device or a dangling symbolic link is refused naming what it is;
-/// `hydrosim::input`).
+/// `hydrosim::input`). The file is noted as an input of the running command
+/// ([`crate::session::note_input`]), on whichever of its threads this runs.
 pub fn open_input(path: &Path) -> Result<std::fs::File> {
-    hydrosim::input::open(path).map_err(|e| Error::io(path, e))
+    let f = hydrosim::input::open(path).map_err(|e| Error::io(path, e))?;
+    crate::session::note_input(path);
+    Ok(f)
 }
 
 /// The first `limit` bytes of an input file (see [`open_input`]), for telling its kind from
@@ -155,16 +158,16 @@ pub fn check_regular(path: &Path) -> Result<()> {
     hydrosim::input::check_regular(path).map_err(|e| Error::io(path, e))
 }
 
-/// The bytes of an input file (see [`open_input`]).
+/// The bytes of an input file (see [`open_input`]; noted as an input of the command).
 pub fn read_bytes(path: &Path) -> Result<Vec<u8>> {
-    hydrosim::input::read(path).map_err(|e| Error::io(path, e))
+    let bytes = hydrosim::input::read(path).map_err(|e| Error::io(path, e))?;
+    crate::session::note_input(path);
+    Ok(bytes)
 }
 
 /// Read a file as text: refuses binary content, strips a UTF-8 BOM.
 pub fn read_text(path: &Path) -> Result<String> {
-    let bytes = read_bytes(path)?;
-    crate::session::note_input(path);
-    text_from_bytes(&bytes, path)
+    text_from_bytes(&read_bytes(path)?, path)
 }
 
 /// Decode bytes as text, refusing NUL bytes and invalid UTF-8.

@@ -148,6 +148,52 @@ fn an_output_that_is_an_input_or_not_a_regular_file_is_refused_and_nothing_chang
     }
 }
 
+/// A run's report file, read on one of the ingest's worker threads, is an input of the
+/// command like any other: an output over it is refused, whether the run is parsed or served
+/// from the cache (whose key hashes it), and nothing changes.
+#[test]
+fn an_output_over_a_run_file_read_on_a_worker_thread_is_refused() {
+    let dir = inputs();
+    let cache = tempfile::tempdir().unwrap();
+    let cache_dir = cache.path().to_str().unwrap();
+    let warm = cache.path().join("warm.csv");
+    let o = run(
+        dir.path(),
+        &[
+            "--cache-dir",
+            cache_dir,
+            "ingest",
+            "b",
+            "-o",
+            warm.to_str().unwrap(),
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut runs: Vec<PathBuf> = std::fs::read_dir(dir.path().join("b/runs"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    runs.sort();
+    let target = format!("b/runs/{}", runs[0].file_name().unwrap().to_str().unwrap());
+    for cached in [false, true] {
+        let mut args = if cached {
+            vec!["--cache-dir", cache_dir]
+        } else {
+            vec!["--no-cache"]
+        };
+        args.extend(["ingest", "b", "-o", target.as_str()]);
+        let before = snapshot(dir.path());
+        let o = run(dir.path(), &args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains("overwrite an input"), "{args:?}: {err}");
+        assert!(
+            before == snapshot(dir.path()),
+            "{args:?} changed the folder"
+        );
+    }
+}
+
 #[test]
 fn a_fifo_is_not_replaced_by_a_regular_file() {
     let dir = inputs();

@@ -157,7 +157,8 @@ const ENTRY_PREFIX: &str = "{\"schema\":\"hydrofit.cache\",";
 /// every entry starts. A file of the user's that only follows the naming is neither.
 fn written_by_cache(p: &Path, kind: &CacheFile) -> bool {
     let regular = std::fs::symlink_metadata(p).is_ok_and(|m| m.file_type().is_file());
-    let Some(bytes) = regular.then(|| crate::error::read_bytes(p).ok()).flatten() else {
+    // The cache's own files are not inputs of the command: read without noting them.
+    let Some(bytes) = regular.then(|| hydrosim::input::read(p).ok()).flatten() else {
         return false;
     };
     match kind {
@@ -214,10 +215,9 @@ pub fn sweep(dir: &Path) {
 
 /// Read the payload stored under `key` in `dir`; `None` when absent or not to be trusted.
 pub fn read_entry(dir: &Path, key: &str) -> Option<String> {
-    let text = String::from_utf8(
-        crate::error::read_bytes(&build_dir(dir).join(format!("{key}.json"))).ok()?,
-    )
-    .ok()?;
+    let text =
+        String::from_utf8(hydrosim::input::read(&build_dir(dir).join(format!("{key}.json"))).ok()?)
+            .ok()?;
     let e: Entry = serde_json::from_str(&text).ok()?;
     (e.schema == SCHEMA && e.key == key && sha256_hex(e.payload.as_bytes()) == e.sha256)
         .then_some(e.payload)
@@ -314,7 +314,6 @@ pub(super) fn key(
     }
     let mut hashed = Vec::new();
     for p in &files {
-        crate::io::note_input(p);
         let rel = p
             .strip_prefix(dir)
             .unwrap_or(p)

@@ -175,9 +175,8 @@ struct Extraction<'a> {
 /// samples do not depend on the thread count; each thread with its own copy of the folder
 /// index): at most one run per thread in flight, so memory is bounded by the threads, not
 /// the batch. The first failing run in manifest order is the error. Each worker runs within
-/// the command's session, so its readers note the runs' files as inputs of the command; the
-/// files a sample names are noted again here (a run served from the cache reads none of them
-/// but its key's hashes).
+/// the command's session, so its readers (and, for a run served from the cache, the hashing
+/// of its key) note the runs' files as inputs of the command.
 fn extract_all(cases: &[Case], how: &Extraction, index: &DirIndex) -> Result<Vec<Sample>> {
     let threads = std::thread::available_parallelism()
         .map_or(1, |n| n.get())
@@ -213,9 +212,6 @@ fn extract_all(cases: &[Case], how: &Extraction, index: &DirIndex) -> Result<Vec
         let (s, parsed) = r?;
         if parsed {
             cache::count_parse();
-        }
-        for i in &s.inputs {
-            crate::io::note_input(&how.dir.join(&i.file));
         }
         samples.push(s);
     }

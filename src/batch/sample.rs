@@ -275,7 +275,6 @@ fn relative(dir: &Path, path: &Path) -> String {
 
 pub(crate) fn hash_file(dir: &Path, path: &Path) -> Result<InputFile> {
     let bytes = crate::error::read_bytes(path)?;
-    crate::io::note_input(path);
     Ok(InputFile {
         file: relative(dir, path),
         sha256: sha256_hex(&bytes),

@@ -81,7 +81,6 @@ pub(super) fn folder_files(folder: &Path, cfg: &BatchConfig) -> Result<Vec<PathB
 /// Read one file, hashing its bytes into `inputs`.
 fn read_hashed(dir: &Path, p: &Path, inputs: &mut Vec<InputFile>) -> Result<Vec<u8>> {
     let bytes = crate::error::read_bytes(p)?;
-    crate::io::note_input(p);
     inputs.push(input_file(dir, p, &sha2::Sha256::digest(&bytes)));
     Ok(bytes)
 }

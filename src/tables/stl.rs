@@ -43,7 +43,6 @@ pub fn read(path: &Path) -> Result<Vec<Tri>> {
 /// Read an STL file (see [`read`]) with each facet's place in the file.
 pub fn read_facets(path: &Path) -> Result<Facets> {
     let bytes = crate::error::read_bytes(path)?;
-    crate::io::note_input(path);
     parse(&bytes, path)
 }
 

@@ -73,7 +73,6 @@ pub const MAX_MESH_RADIUS_M: f64 = 500.0;
 /// bad facet and, in an ASCII file, its line.
 pub fn load(path: &std::path::Path) -> crate::Result<MeshBody> {
     let bytes = crate::error::read_bytes(path)?;
-    crate::io::note_input(path);
     let facets = super::stl::parse(&bytes, path)?;
     let (mesh, origin, repairs) = repair::weld(&facets.tris, repair::WELD_RELATIVE);
     let size = mesh.bounding_radius();
