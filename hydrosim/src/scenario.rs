@@ -353,9 +353,10 @@ impl Scenario {
             )
             .into());
         }
-        if !(self.max_steps >= 1.0 && self.max_steps <= MAX_STEPS) {
+        if !(self.max_steps >= 1.0 && self.max_steps <= MAX_STEPS && self.max_steps.fract() == 0.0)
+        {
             return Err(format!(
-                "max_steps = {}: expected 1 to {MAX_STEPS:.0e} Dormand-Prince steps",
+                "max_steps = {}: expected a whole number of Dormand-Prince steps from 1 to {MAX_STEPS:.0e}",
                 self.max_steps
             )
             .into());

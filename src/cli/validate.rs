@@ -117,7 +117,8 @@ impl ValidateArgs {
 /// of the standard manoeuvres and the two straight runs, each run at most
 /// `DRAW_MAX_STEPS` integrator steps at the measured cost of a step.
 fn cost_bound(mc: &crate::validate::montecarlo::Settings) -> String {
-    let runs = crate::validate::results::manoeuvres().len() + 2;
+    // Every run kind of a draw: the float, the dive and the manoeuvres.
+    let runs = crate::validate::results::RunKind::ALL.len();
     let bound_s =
         crate::validate::results::monte_carlo_bound_s(mc.max_draws, runs) / mc.threads as f64;
     format!(

@@ -135,7 +135,11 @@ fn surface_checks(
             .as_ref()
             .map_or(1.0, |c| c.rudder_sign().sign);
         let mut runs = Vec::new();
-        for d in [0.0, -5.0, -7.5, -10.0, 10.0] {
+        // The report's rudder angles and the opposite of the largest, for the symmetry check.
+        for d in crate::manoeuvres::TURN_RUDDERS_DEG
+            .into_iter()
+            .chain([10.0])
+        {
             let tr = checks::manoeuvre(
                 &base,
                 &inputs,

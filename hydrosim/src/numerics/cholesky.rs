@@ -66,7 +66,7 @@ impl Cholesky {
         for j in 0..n {
             let d = pivot(a, &l, n, j);
             let floor = 1e-300 * a[j * n + j].abs().max(1e-300);
-            if d.is_nan() || d <= floor || !d.is_finite() {
+            if !d.is_finite() || d <= floor {
                 continue;
             }
             fill_column(a, &mut l, n, j, d.sqrt());

@@ -11,28 +11,26 @@ pub enum Until {
 }
 
 /// The point in `[lo, hi]` where the monotone predicate `below` (true below the point, false
-/// above it) changes, by halving the bracket until `until`: the middle of the last bracket.
+/// above it) changes, by halving the bracket until `until`, or until its ends are neighbouring
+/// floats (a width below their spacing is never reached): the middle of the last bracket.
 pub fn bisect(lo: f64, hi: f64, until: Until, mut below: impl FnMut(f64) -> bool) -> f64 {
     let (mut lo, mut hi) = (lo, hi);
-    let mut halve = |lo: &mut f64, hi: &mut f64| {
-        let mid = 0.5 * (*lo + *hi);
+    let mut steps = 0usize;
+    loop {
+        let more = match until {
+            Until::Steps(n) => steps < n,
+            Until::Width(w) => hi - lo > w,
+        };
+        let mid = 0.5 * (lo + hi);
+        if !more || mid <= lo || mid >= hi {
+            break;
+        }
         if below(mid) {
-            *lo = mid;
+            lo = mid;
         } else {
-            *hi = mid;
+            hi = mid;
         }
-    };
-    match until {
-        Until::Steps(n) => {
-            for _ in 0..n {
-                halve(&mut lo, &mut hi);
-            }
-        }
-        Until::Width(w) => {
-            while hi - lo > w {
-                halve(&mut lo, &mut hi);
-            }
-        }
+        steps += 1;
     }
     0.5 * (lo + hi)
 }
@@ -98,6 +96,12 @@ mod tests {
         assert!((r - std::f64::consts::SQRT_2).abs() < 1e-15, "{r}");
         let r = bisect(0.0, 2.0, Until::Width(1e-9), |x| x * x < 2.0);
         assert!((r - std::f64::consts::SQRT_2).abs() < 1e-9, "{r}");
+        // A width finer than the floats' spacing ends at neighbouring floats, not in a loop.
+        let r = bisect(1e6, 2e6, Until::Width(0.0), |x| x < 1.5e6 + 0.25);
+        assert!(
+            (r - (1.5e6 + 0.25)).abs() <= 2.0 * f64::EPSILON * 2e6,
+            "{r}"
+        );
     }
 
     /// A function, its bracket and its root.

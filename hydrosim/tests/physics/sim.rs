@@ -283,6 +283,13 @@ fn the_quaternion_keeps_unit_norm_and_both_integrators_agree_on_a_dive() {
     s.max_steps = 0.0;
     let e = s.validate().unwrap_err().to_string();
     assert!(e.contains("max_steps = 0"), "{e}");
+    // A budget of a step and a half is not a number of steps: refused, not truncated.
+    s.max_steps = 1.5;
+    let e = s.validate().unwrap_err().to_string();
+    assert!(
+        e.contains("max_steps = 1.5") && e.contains("whole number"),
+        "{e}"
+    );
 }
 
 #[test]
